@@ -1,0 +1,15 @@
+# Flag bundles as INTERFACE targets (pbrt's pbrt_warnings): link them, never copy flags around.
+add_library(penumbra_warnings INTERFACE)
+target_compile_options(penumbra_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Werror=switch -Werror=return-type -Wno-unused-parameter)
+
+# Floating point stays IEEE: no -ffast-math anywhere; clang must not contract a*b+c either.
+add_library(penumbra_fp INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  target_compile_options(penumbra_fp INTERFACE -ffp-contract=off)
+endif()
+
+if(PENUMBRA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()

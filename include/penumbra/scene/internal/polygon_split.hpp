@@ -1,0 +1,19 @@
+#pragma once
+// Splitting a simple 2D polygon into triangles, for the loader's non-planar faces.
+
+#include "penumbra/exact/point.hpp"
+
+#include <array>
+#include <optional>
+#include <vector>
+
+namespace penumbra::internal {
+
+/// Triangulate a simple polygon by ear clipping, exactly. Vertices may be in either orientation;
+/// triangles come out in the polygon's own orientation, as index triples. The first ear tried is
+/// at vertex 1, so a convex quad is split along its diagonal 0-2 (deterministic).
+/// Collinear vertices are kept (they become vertices of a neighbouring triangle).
+/// Returns nullopt if the polygon is not simple enough to clip. Cost: O(n^2 r), r = reflex vertices.
+std::optional<std::vector<std::array<int, 3>>> ear_clip(const std::vector<Point_2>& polygon);
+
+} // namespace penumbra::internal

@@ -1,0 +1,29 @@
+# One library target per module (DESIGN.md sec. 2); its link line is its dependency list.
+function(penumbra_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  add_library(penumbra_${name} STATIC ${M_SOURCES})
+  target_include_directories(penumbra_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  target_link_libraries(penumbra_${name} PUBLIC ${M_DEPS} PRIVATE penumbra_warnings penumbra_fp)
+endfunction()
+
+penumbra_module(exact
+  SOURCES exact/rational.cpp exact/point.cpp exact/predicates.cpp exact/polygon_2.cpp
+  DEPS PkgConfig::GMPXX CGAL::CGAL ${MPFR_LIBRARY})
+
+penumbra_module(scene
+  SOURCES scene/diagnostic.cpp scene/scene.cpp scene/obj_loader.cpp scene/polygon_split.cpp
+          scene/adjacency.cpp scene/contacts.cpp scene/check.cpp
+  DEPS penumbra_exact OpenMeshCore CGAL::CGAL)
+
+penumbra_module(io
+  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp
+  DEPS penumbra_exact nlohmann_json::nlohmann_json PNG::PNG)
+
+# The library as a whole: what the CLI, tests and fuzzers link.
+add_library(penumbra INTERFACE)
+target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_io)
+
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/not_built.cpp)
+set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
+target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

@@ -1,0 +1,25 @@
+#pragma once
+// The subcommands of `penumbra`. Each registers its options on the app and returns nothing; its
+// callback stores the exit code in the shared Outcome. No algorithm lives in src/cli/.
+
+#include <CLI/CLI.hpp>
+
+namespace penumbra::cli {
+
+/// Exit codes (DESIGN.md sec. 5).
+enum ExitCode : int { ok = 0, internal_error = 1, bad_input = 2, check_failed = 3 };
+
+struct Outcome {
+  int code = ok;
+};
+
+void register_check(CLI::App& app, Outcome& outcome);
+void register_solve(CLI::App& app, Outcome& outcome);
+void register_ff(CLI::App& app, Outcome& outcome);
+void register_skeleton(CLI::App& app, Outcome& outcome);
+void register_bench(CLI::App& app, Outcome& outcome);
+
+/// Print "penumbra <what>: not built yet (see issue ...)" and return bad_input.
+int not_built(const char* what, const char* issue);
+
+} // namespace penumbra::cli

@@ -1,0 +1,47 @@
+#include "penumbra/exact/predicates.hpp"
+
+namespace penumbra {
+
+Sign orientation(const Point_3& a, const Point_3& b, const Point_3& c, const Point_3& d) {
+  return sign_of(dot(cross(b - a, c - a), d - a));
+}
+
+Sign orientation(const Point_2& a, const Point_2& b, const Point_2& c) {
+  return sign_of((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
+}
+
+bool collinear(const Point_3& a, const Point_3& b, const Point_3& c) { return cross(b - a, c - a).is_zero(); }
+
+Vector_3 newell_normal(std::span<const Point_3> polygon) {
+  // Sum of cross products relative to the first vertex: same value as Newell's sum, fewer terms
+  Vector_3 n{0, 0, 0};
+  if (polygon.size() < 3) return n;
+  const Point_3& o = polygon[0];
+  for (std::size_t i = 1; i + 1 < polygon.size(); ++i) n = n + cross(polygon[i] - o, polygon[i + 1] - o);
+  return n;
+}
+
+Rational signed_area_2x(std::span<const Point_2> polygon) {
+  Rational s = 0;
+  for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Point_2& p = polygon[i];
+    const Point_2& q = polygon[(i + 1) % n];
+    s += p.x * q.y - p.y * q.x;
+  }
+  return s;
+}
+
+OnSegment locate_on_segment(const Point_3& a, const Point_3& b, const Point_3& c) {
+  Vector_3 d = b - a;
+  Rational t = dot(c - a, d);
+  Rational len2 = dot(d, d);
+  int s0 = sgn(t);
+  if (s0 < 0) return OnSegment::before;
+  if (s0 == 0) return OnSegment::at_start;
+  int s1 = cmp(t, len2);
+  if (s1 < 0) return OnSegment::inside;
+  if (s1 == 0) return OnSegment::at_end;
+  return OnSegment::after;
+}
+
+} // namespace penumbra

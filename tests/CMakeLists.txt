@@ -1,0 +1,21 @@
+find_package(Catch2 2 REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(Catch)
+
+add_executable(penumbra_tests
+  main.cpp
+  exact/test_rational.cpp
+  exact/test_predicates.cpp
+  scene/test_loader.cpp
+  scene/test_bad_input.cpp
+  scene/test_contacts.cpp
+  scene/test_cornell.cpp
+  io/test_io.cpp
+  cli/test_cli.cpp)
+target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck penumbra_warnings)
+target_include_directories(penumbra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(penumbra_tests PRIVATE
+  PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PENUMBRA_BINARY="$<TARGET_FILE:penumbra_cli>")
+add_dependencies(penumbra_tests penumbra_cli)
+catch_discover_tests(penumbra_tests)
