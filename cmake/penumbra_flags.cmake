@@ -2,6 +2,12 @@
 add_library(penumbra_warnings INTERFACE)
 target_compile_options(penumbra_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Werror=switch -Werror=return-type -Wno-unused-parameter)
+# GCC 12 at -O2 reports -Wmaybe-uninitialized inside libstdc++ and OpenMesh headers on code that is
+# initialised (GCC bug 105562), and -Wrestrict inside std::string (bug 105329); both buried real warnings, so
+# they are off for GCC only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(penumbra_warnings INTERFACE -Wno-maybe-uninitialized -Wno-restrict)
+endif()
 
 # Floating point stays IEEE: no -ffast-math anywhere; clang must not contract a*b+c either.
 add_library(penumbra_fp INTERFACE)

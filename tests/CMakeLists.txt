@@ -1,5 +1,6 @@
 find_package(Catch2 2 REQUIRED)
 find_package(rapidcheck REQUIRED)
+find_package(tinyobjloader REQUIRED) # an independent parser to cross-check ours
 include(Catch)
 
 add_executable(penumbra_tests
@@ -12,7 +13,8 @@ add_executable(penumbra_tests
   scene/test_cornell.cpp
   io/test_io.cpp
   cli/test_cli.cpp)
-target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck penumbra_warnings)
+target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck nlohmann_json::nlohmann_json
+  tinyobjloader::tinyobjloader OpenMeshCore penumbra_warnings)
 target_include_directories(penumbra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(penumbra_tests PRIVATE
   PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

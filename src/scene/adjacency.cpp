@@ -1,6 +1,7 @@
 #include "penumbra/scene/adjacency.hpp"
 
 #include <OpenMesh/Core/Mesh/PolyMesh_ArrayKernelT.hh>
+#include <OpenMesh/Core/System/omstream.hh>
 
 #include <algorithm>
 #include <map>
@@ -48,8 +49,10 @@ Adjacency Adjacency::build(const Scene& scene) {
       return h;
     };
 
-    // Attach faces; a face OpenMesh refuses is attached with private vertex copies
+    // Attach faces; a face OpenMesh refuses is attached with private vertex copies (OpenMesh's
+    // own complaint on stderr is silenced: the caller reports these edges as warnings)
     std::vector<int> detached;
+    omerr().disable();
     for (int pi : polys) {
       const Polygon& poly = scene.polygons[static_cast<std::size_t>(pi)];
       std::vector<Mesh::VertexHandle> vs;
@@ -67,6 +70,7 @@ Adjacency Adjacency::build(const Scene& scene) {
       }
       mesh.property(scene_polygon, f) = pi;
     }
+    omerr().enable();
     ++adj.m_mesh_count;
 
     // Read the edges back from the halfedge structure

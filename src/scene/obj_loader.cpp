@@ -326,9 +326,15 @@ private:
     FileLoc loc = at(m_file, line, tok.column);
     bool negative = !ref.empty() && ref[0] == '-';
     std::string_view digits = negative ? ref.substr(1) : ref;
-    if (digits.empty() || digits.size() > 18 ||
+    if (digits.empty() ||
         !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
       error(loc, "syntax", "vertex reference " + show(tok.text) + " is not an integer index");
+      return -1;
+    }
+    if (digits.size() > 18) { // a well-formed index beyond any vertex count this reader accepts
+      error(loc, "index_out_of_range",
+            "vertex index " + std::string(ref) + " is out of range: " + std::to_string(m_vertices.size()) +
+                " vertices are defined before this line");
       return -1;
     }
     long value = std::stol(std::string(digits));
@@ -543,9 +549,10 @@ private:
       if (cycle.size() != ids.size())
         warning(f.loc, "repeated_vertex",
                 "polygon " + std::to_string(f.number) + " repeats a vertex position consecutively; the repeat is dropped");
-      if (cycle.size() < 3) {
+      std::size_t distinct = std::set<int>(cycle.begin(), cycle.end()).size();
+      if (distinct < 3) {
         error(f.loc, "too_few_vertices",
-              "polygon " + std::to_string(f.number) + " has only " + std::to_string(cycle.size()) +
+              "polygon " + std::to_string(f.number) + " has only " + std::to_string(distinct) +
                   " distinct vertices; a polygon needs at least 3");
         continue;
       }

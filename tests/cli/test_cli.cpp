@@ -1,1 +1,67 @@
+// The command line as a user meets it: help, version, exit codes (DESIGN.md sec. 5).
+#include "support/run.hpp"
+
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using namespace penumbra::test;
+
+TEST_CASE("help and version", "[cli]") {
+  RunResult help = run_cli("--help");
+  CHECK(help.status == 0);
+  for (const char* sub : {"check", "solve", "ff", "skeleton", "bench"}) CHECK(help.out.find(sub) != std::string::npos);
+  RunResult version = run_cli("--version");
+  CHECK(version.status == 0);
+  CHECK(version.out.find("penumbra 0.") == 0);
+  CHECK(run_cli("check --help").status == 0);
+  CHECK(run_cli("solve --help").out.find("--precision") != std::string::npos);
+}
+
+TEST_CASE("usage errors exit 2", "[cli]") {
+  CHECK(run_cli("").status == 2);
+  CHECK(run_cli("frobnicate").status == 2);
+  CHECK(run_cli("check").status == 2);
+  CHECK(run_cli("check a.obj --no-such-option").status == 2);
+  CHECK(run_cli("solve x.obj --method nonsense").status == 2);
+}
+
+TEST_CASE("commands not built yet say so and exit 2", "[cli]") {
+  std::string scene = source_path("scenes/cornell_box.obj");
+  for (const char* cmd : {"solve ", "skeleton "}) {
+    RunResult r = run_cli(std::string(cmd) + scene);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("not built yet") != std::string::npos);
+  }
+  RunResult ff = run_cli("ff " + scene + " --source 1 --at 278,0,279.5 --normal 0,1,0");
+  CHECK(ff.status == 2);
+  CHECK(ff.err.find("not built yet") != std::string::npos);
+}
+
+TEST_CASE("check on the Cornell box", "[cli][cornell]") {
+  std::string scene = source_path("scenes/cornell_box.obj");
+  RunResult text = run_cli("check " + scene);
+  CHECK(text.status == 0);
+  CHECK(text.out.find("errors     0") != std::string::npos);
+  CHECK(text.out.find("overlap, coplanar, same facing") != std::string::npos);
+  CHECK(text.out.find("[non_planar]") != std::string::npos);
+
+  RunResult json = run_cli("check --json " + scene);
+  REQUIRE(json.status == 0);
+  auto j = nlohmann::json::parse(json.out);
+  CHECK(j["errors"] == 0);
+  CHECK(j["faces"] == 16);
+  CHECK(j["polygons"] == 17);
+  CHECK(j["split_faces"] == 1);
+  CHECK(j["contacts"].size() == 9);
+  CHECK(j["degeneracies"]["touching"] == 9);
+
+  auto dir = std::filesystem::temp_directory_path() / ("penumbra-cli-" + std::to_string(::getpid()));
+  RunResult out = run_cli("check --quiet --out " + dir.string() + " " + scene);
+  CHECK(out.status == 0);
+  CHECK(out.out.empty());
+  auto report = nlohmann::json::parse(slurp(dir / "report.json"));
+  CHECK(report["method"] == "check");
+  CHECK(report["counts"]["polygons"] == 17);
+  CHECK(report["degeneracies"]["touching"] == 9);
+  std::filesystem::remove_all(dir);
+}

@@ -1,0 +1,55 @@
+#pragma once
+// Running the penumbra CLI from tests: exit status, stdout and stderr.
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace penumbra::test {
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// `s` quoted for /bin/sh, whatever bytes it holds.
+inline std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// Run `penumbra ARGS` (ARGS already shell-quoted by the caller) and capture everything. A run that
+/// takes more than a minute is killed (status 124), so a hang fails the test instead of the suite.
+inline RunResult run_cli(const std::string& args) {
+  static int counter = 0;
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / ("penumbra-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::string tag = std::to_string(counter++);
+  std::filesystem::path out = dir / ("out" + tag), err = dir / ("err" + tag);
+  std::string cmd = "timeout 60 " + shell_quote(PENUMBRA_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  int raw = std::system(cmd.c_str());
+  RunResult r;
+  r.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  std::filesystem::remove(out);
+  std::filesystem::remove(err);
+  return r;
+}
+
+inline std::string source_path(const std::string& rel) { return std::string(PENUMBRA_SOURCE_DIR) + "/" + rel; }
+
+} // namespace penumbra::test
