@@ -19,9 +19,13 @@ penumbra_module(io
   SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp
   DEPS penumbra_exact nlohmann_json::nlohmann_json PNG::PNG)
 
+penumbra_module(view
+  SOURCES view/box_tree.cpp view/visible_region.cpp
+  DEPS penumbra_exact penumbra_scene)
+
 # The library as a whole: what the CLI, tests and fuzzers link.
 add_library(penumbra INTERFACE)
-target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_io)
+target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_io penumbra_view)
 
 add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/not_built.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

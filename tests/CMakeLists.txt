@@ -12,6 +12,7 @@ add_executable(penumbra_tests
   scene/test_contacts.cpp
   scene/test_cornell.cpp
   io/test_io.cpp
+  view/test_visible_region.cpp
   cli/test_cli.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader OpenMeshCore penumbra_warnings)

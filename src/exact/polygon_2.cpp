@@ -4,7 +4,9 @@
 #include <CGAL/Boolean_set_operations_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_set_2.h>
 #include <CGAL/Polygon_with_holes_2.h>
+#include <CGAL/convex_hull_2.h>
 
 #include <type_traits>
 
@@ -45,6 +47,13 @@ Rational area_of(const CPolygon_with_holes_2& p) {
   return to_rational(a);
 }
 
+std::vector<Point_2> from_cgal(const CPolygon_2& p) {
+  std::vector<Point_2> out;
+  out.reserve(p.size());
+  for (auto v = p.vertices_begin(); v != p.vertices_end(); ++v) out.push_back({to_rational(v->x()), to_rational(v->y())});
+  return out;
+}
+
 } // namespace
 
 bool is_simple(std::span<const Point_2> polygon) {
@@ -70,6 +79,41 @@ Rational intersection_area(std::span<const Point_2> a, std::span<const Point_2> 
   Rational total = 0;
   for (const auto& piece : pieces) total += area_of(piece);
   return total;
+}
+
+std::vector<PolygonWithHoles_2> difference(std::span<const Point_2> a, const std::vector<std::vector<Point_2>>& cutters) {
+  // Join the cutters (aggregated sweep), then subtract their union from a
+  CGAL::Polygon_set_2<K> result(to_cgal_ccw(a));
+  if (!cutters.empty()) {
+    std::vector<CPolygon_2> cs;
+    cs.reserve(cutters.size());
+    for (const std::vector<Point_2>& c : cutters) cs.push_back(to_cgal_ccw(c));
+    CGAL::Polygon_set_2<K> blocked;
+    blocked.join(cs.begin(), cs.end());
+    result.difference(blocked);
+  }
+  std::vector<CPolygon_with_holes_2> pieces;
+  result.polygons_with_holes(std::back_inserter(pieces));
+  std::vector<PolygonWithHoles_2> out;
+  out.reserve(pieces.size());
+  for (const CPolygon_with_holes_2& piece : pieces) {
+    PolygonWithHoles_2 p;
+    p.outer = from_cgal(piece.outer_boundary());
+    for (auto h = piece.holes_begin(); h != piece.holes_end(); ++h) p.holes.push_back(from_cgal(*h));
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<Point_2> convex_hull(std::span<const Point_2> points) {
+  std::vector<CPoint_2> in, hull;
+  in.reserve(points.size());
+  for (const Point_2& p : points) in.push_back(CPoint_2(to_ft(p.x), to_ft(p.y)));
+  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
+  std::vector<Point_2> out;
+  out.reserve(hull.size());
+  for (const CPoint_2& p : hull) out.push_back({to_rational(p.x()), to_rational(p.y())});
+  return out;
 }
 
 } // namespace penumbra

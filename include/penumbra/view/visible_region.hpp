@@ -1,0 +1,116 @@
+#pragma once
+// The exact view of a source polygon from a point: the part of the source visible from P, as a
+// polygon with holes on the source's plane, every vertex tagged with the stabbing line through P
+// that generates it. This is the independent reference method (`--method exact`): blockers are
+// clipped to the pyramid (P, source), projected centrally from P onto the source's plane, and their
+// union is subtracted from the source with exact 2D Boolean operations. The skeleton (issue 6)
+// obtains the same regions faster; tests compare the two.
+// Ref: paper sec. 4.2.1 (point-polygon links, Fig. 9), sec. 5.3 (view updates); DESIGN.md sec. 3, 4.
+
+#include "penumbra/exact/degeneracy.hpp"
+#include "penumbra/exact/point.hpp"
+
+#include <array>
+#include <iosfwd>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace penumbra {
+
+struct Scene;
+
+/// A scene element that, with P, determines a stabbing line through a region vertex.
+struct ViewGenerator {
+  enum class Kind {
+    source_vertex,  ///< vertex `index` of the source polygon
+    source_edge,    ///< edge (index, index+1) of the source polygon
+    blocker_vertex, ///< vertex `index` of polygon `polygon` (its projection from P)
+    blocker_edge,   ///< edge (index, index+1) of polygon `polygon` (its projection from P)
+    blocker_plane,  ///< polygon `polygon` crosses the source's plane: the line where they meet
+  };
+  Kind kind = Kind::source_vertex;
+  int polygon = 0; ///< index into Scene::polygons
+  int index = 0;   ///< vertex or edge index within that polygon (unused for blocker_plane)
+  friend bool operator==(const ViewGenerator&, const ViewGenerator&) = default;
+};
+
+std::string_view to_string(ViewGenerator::Kind k);
+
+/// What a region vertex is, by the stabbing line through P that generates it.
+enum class RegionVertexKind {
+  source_vertex,  ///< a vertex of the source, seen unoccluded
+  blocker_vertex, ///< VV: the line through P and a blocker vertex, meeting the source's interior
+  edge_crossing,  ///< VEE: the line through P and two edges (blocker-blocker or blocker-source)
+  degenerate,     ///< several coincide at once (see tags): P and two vertices aligned, three edges, ...
+};
+
+std::string_view to_string(RegionVertexKind k);
+
+struct RegionVertex {
+  Point_3 point; ///< exact, on the source's plane
+  RegionVertexKind kind = RegionVertexKind::source_vertex;
+  std::vector<ViewGenerator> generators; ///< distinct elements, sorted by (kind, polygon, index)
+  std::vector<Degeneracy> tags;          ///< for degenerate vertices: which coincidence (enum order)
+};
+
+/// The visible part of a source from a point: loops on the source's plane, outer boundaries
+/// counter-clockwise about the source's normal, holes clockwise (so the contour formula adds them).
+struct VisibleRegion {
+  int source = 0;
+  Point_3 viewpoint;
+  std::vector<std::vector<RegionVertex>> loops; ///< empty: nothing of the source is visible
+  bool unoccluded = false;                      ///< no blocker removed anything: the region is the source
+  int candidates = 0;                           ///< polygons the BVH returned
+  int blockers = 0;                             ///< of those, polygons that cut the pyramid with area
+
+  /// The loops as bare points (what formfactor::contour_form_factor takes).
+  std::vector<std::vector<Point_3>> point_loops() const;
+  /// Twice the region's vector area (sum of the loops' Newell normals): along the source's normal,
+  /// of length twice the visible area. Exact; compare regions exactly with it.
+  Vector_3 vector_area_2x() const;
+  /// The visible area, rounded (a square root of the exact squared length).
+  Real area() const;
+  std::size_t vertex_count() const;
+  /// Count of each vertex kind, indexed by RegionVertexKind.
+  std::array<int, 4> kind_counts() const;
+  DegeneracyCounts degeneracies() const;
+  /// Invariants: every vertex on the source plane, at least one generator, a kind consistent with
+  /// its generators, loops of at least 3 vertices. Exact.
+  bool is_valid(std::ostream* why = nullptr) const;
+};
+
+/// Where P lies relative to the source's plane: only `in_front` can see anything of its front.
+enum class ViewpointSide { in_front, in_plane, behind };
+
+/// Builds exact views of a scene's polygons. Construction triangulates every polygon and builds a
+/// bounding-volume hierarchy over them (once per scene); queries are then independent and const.
+class ExactViewer {
+public:
+  explicit ExactViewer(const Scene& scene);
+  ~ExactViewer();
+  ExactViewer(ExactViewer&&) noexcept;
+  ExactViewer& operator=(ExactViewer&&) noexcept;
+
+  /// The part of polygon `source` visible from p, blocked by every other polygon (occlusion is
+  /// two-sided, DESIGN.md sec. 6). If p is not strictly in front of the source, the region is empty.
+  /// Exact: every predicate and every region vertex. Explicit rules for degenerate cases:
+  /// - a polygon coplanar with the source (a ceiling around a flush light) does not block: it meets
+  ///   each sight line only at its end on the source;
+  /// - a polygon whose plane contains p (the receiver's own polygon, a face seen edge-on) does not
+  ///   block: its projection has no area;
+  /// - a blocker touching the pyramid only along an edge or at a point removes nothing.
+  /// Cost: a BVH query, then O(k) exact clipping for k candidate triangles and one exact Boolean
+  /// difference (about a few ms for tens of blockers: the reference method, not the solver's).
+  VisibleRegion visible_region(int source, const Point_3& p) const;
+
+  ViewpointSide side(int source, const Point_3& p) const;
+  const Scene& scene() const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+} // namespace penumbra
