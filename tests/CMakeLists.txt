@@ -13,7 +13,8 @@ add_executable(penumbra_tests
   scene/test_cornell.cpp
   io/test_io.cpp
   view/test_visible_region.cpp
-  cli/test_cli.cpp)
+  cli/test_cli.cpp
+  regression/test_degenerate_scenes.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader OpenMeshCore penumbra_warnings)
 target_include_directories(penumbra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
