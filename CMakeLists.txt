@@ -23,3 +23,7 @@ if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# Fuzz targets (PENUMBRA_FUZZ) and their corpus replays, which the tests run with any compiler
+if(PENUMBRA_BUILD_TESTS OR PENUMBRA_FUZZ)
+  add_subdirectory(fuzz)
+endif()

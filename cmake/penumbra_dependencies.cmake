@@ -11,3 +11,6 @@ find_library(MPFR_LIBRARY mpfr REQUIRED)
 if(NOT TARGET OpenMeshCore)
   message(FATAL_ERROR "OpenMesh was found but defines no OpenMeshCore target")
 endif()
+
+find_package(embree 3 REQUIRED)        # shadow rays for the ray-cast form factor estimate
+find_package(Boost 1.74 REQUIRED)      # Boost.Multiprecision (MPFR evaluation of form factors)

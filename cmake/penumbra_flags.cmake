@@ -15,7 +15,18 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   target_compile_options(penumbra_fp INTERFACE -ffp-contract=off)
 endif()
 
-if(PENUMBRA_SANITIZE)
+# Sanitizers apply to every target (libraries, tests, CLI, fuzz replays). A finding stops the
+# process: ASan always does, UBSan because nothing is recoverable; the test or the CLI's caller fails.
+if(PENUMBRA_SANITIZE OR PENUMBRA_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# libFuzzer needs clang; every target gets coverage instrumentation, the fuzz_* binaries link the
+# fuzzer's main() (fuzz/CMakeLists.txt).
+if(PENUMBRA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PENUMBRA_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()

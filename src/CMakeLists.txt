@@ -10,24 +10,44 @@ penumbra_module(exact
   SOURCES exact/rational.cpp exact/point.cpp exact/predicates.cpp exact/polygon_2.cpp
   DEPS PkgConfig::GMPXX CGAL::CGAL ${MPFR_LIBRARY})
 
+# The default scene, compiled in (scene/cornell_box.hpp); reconfigures when the files change
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/scenes/cornell_box.obj ${PROJECT_SOURCE_DIR}/scenes/cornell_box.mtl)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/cornell_box.obj CORNELL_OBJ)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/cornell_box.mtl CORNELL_MTL)
+configure_file(scene/cornell_box.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cornell_box.cpp @ONLY)
+
 penumbra_module(scene
-  SOURCES scene/diagnostic.cpp scene/scene.cpp scene/obj_loader.cpp scene/polygon_split.cpp
+  SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/cornell_box.cpp scene/diagnostic.cpp scene/scene.cpp scene/obj_loader.cpp scene/polygon_split.cpp
           scene/adjacency.cpp scene/contacts.cpp scene/check.cpp
   DEPS penumbra_exact OpenMeshCore CGAL::CGAL)
 
 penumbra_module(io
-  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp
+  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp io/points_csv.cpp io/svg_plot.cpp
   DEPS penumbra_exact nlohmann_json::nlohmann_json PNG::PNG)
 
 penumbra_module(view
   SOURCES view/box_tree.cpp view/visible_region.cpp
   DEPS penumbra_exact penumbra_scene)
 
+penumbra_module(formfactor
+  SOURCES formfactor/contour.cpp formfactor/contour_mpfr.cpp formfactor/ray_caster.cpp
+          formfactor/point_query.cpp formfactor/contour_real.cpp
+  DEPS penumbra_exact penumbra_scene penumbra_view Boost::headers ${MPFR_LIBRARY} embree)
+
+penumbra_module(radiosity
+  SOURCES radiosity/tone_map.cpp radiosity/shaft.cpp radiosity/hsa91.cpp
+  DEPS penumbra_exact penumbra_scene penumbra_view penumbra_formfactor penumbra_io)
+
+penumbra_module(render
+  SOURCES render/camera.cpp render/renderer.cpp
+  DEPS penumbra_radiosity penumbra_io embree)
+
 # The library as a whole: what the CLI, tests and fuzzers link.
 add_library(penumbra INTERFACE)
-target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_io penumbra_view)
+target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render)
 
-add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/not_built.cpp)
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/not_built.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

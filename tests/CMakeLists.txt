@@ -14,7 +14,15 @@ add_executable(penumbra_tests
   io/test_io.cpp
   view/test_visible_region.cpp
   cli/test_cli.cpp
-  regression/test_degenerate_scenes.cpp)
+  cli/test_ff.cpp
+  cli/test_solve.cpp
+  radiosity/test_hsa91.cpp
+  regression/test_degenerate_scenes.cpp
+  formfactor/test_contour.cpp
+  formfactor/test_precision.cpp
+  formfactor/test_ray_caster.cpp
+  render/test_tone_map.cpp
+  render/test_render.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader OpenMeshCore penumbra_warnings)
 target_include_directories(penumbra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

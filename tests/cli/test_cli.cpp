@@ -27,12 +27,12 @@ TEST_CASE("usage errors exit 2", "[cli]") {
 
 TEST_CASE("commands not built yet say so and exit 2", "[cli]") {
   std::string scene = source_path("scenes/cornell_box.obj");
-  for (const char* cmd : {"solve ", "skeleton "}) {
+  for (const char* cmd : {"skeleton ", "solve --method vdhr "}) {
     RunResult r = run_cli(std::string(cmd) + scene);
     CHECK(r.status == 2);
     CHECK(r.err.find("not built yet") != std::string::npos);
   }
-  RunResult ff = run_cli("ff " + scene + " --source 1 --at 278,0,279.5 --normal 0,1,0");
+  RunResult ff = run_cli("ff " + scene + " --source 1 --at 278,0,279.5 --normal 0,1,0 --method skeleton");
   CHECK(ff.status == 2);
   CHECK(ff.err.find("not built yet") != std::string::npos);
 }

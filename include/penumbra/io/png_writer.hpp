@@ -13,6 +13,9 @@ struct Image8 {
   Image8() = default;
   Image8(int w, int h) : width(w), height(h), rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 0) {}
   std::uint8_t* pixel(int x, int y) { return rgb.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3; }
+  const std::uint8_t* pixel(int x, int y) const {
+    return rgb.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+  }
 };
 
 /// Write an 8-bit RGB PNG tagged sRGB. Throws std::runtime_error naming the path on failure or

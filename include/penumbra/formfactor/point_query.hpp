@@ -1,0 +1,81 @@
+#pragma once
+// Point-to-polygon form factor queries, the way `penumbra ff` and `penumbra bench ff` ask them: a
+// source polygon (by its number, all parts of a split face together), a receiving point and normal,
+// and a method: the exact view plus the contour formula, the unoccluded contour formula, or the
+// ray-cast estimate. Ref: paper sec. 4.2.1, Fig. 10; DESIGN.md sec. 5 (`penumbra ff`).
+
+#include "penumbra/exact/point.hpp"
+#include "penumbra/formfactor/contour.hpp"
+#include "penumbra/view/visible_region.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace penumbra {
+
+struct Scene;
+class RayCaster;
+
+struct FormFactorMethod {
+  enum class Kind {
+    exact,      ///< exact visible region (view module) + contour formula
+    skeleton,   ///< the visible region from the Visibility Skeleton (issue 6; not built yet)
+    unoccluded, ///< contour formula on the whole source, no visibility
+    rays,       ///< Embree shadow rays, jittered stratified samples (`rays:N`)
+  };
+  Kind kind = Kind::exact;
+  int rays = 0; ///< for Kind::rays
+
+  /// "exact", "skeleton", "unoccluded" or "rays:N" with N in [1, 10^8]; nullopt otherwise.
+  static std::optional<FormFactorMethod> parse(std::string_view text);
+  std::string name() const;
+};
+
+/// A receiving point and its normal, exact as parsed.
+struct ReceiverPoint {
+  Point_3 p;
+  Vector_3 n;
+};
+
+/// One answered query.
+struct PointFormFactor {
+  FormFactorValue value;          ///< F at the chosen precision (the sum over the source's parts)
+  double seconds = 0;             ///< wall time of this query (view + formula, or rays)
+  std::size_t region_vertices = 0; ///< exact: vertices of the visible region(s)
+  std::array<int, 4> vertex_kinds{}; ///< exact: count per RegionVertexKind
+  int blockers = 0;               ///< exact: polygons that removed part of the source
+  DegeneracyCounts degeneracies;  ///< region vertices' tags, plus the formula's position tags
+  int rays = 0, blocked = 0;      ///< rays: shadow rays cast and found blocked
+};
+
+/// Answers queries against one scene. Builds the exact viewer (triangulation, BVH) at once and the
+/// Embree scene on the first ray query.
+class FormFactorQueries {
+public:
+  explicit FormFactorQueries(const Scene& scene);
+  ~FormFactorQueries();
+
+  /// Indices into Scene::polygons of the polygons numbered `number` (several for a split face);
+  /// empty if there is none.
+  std::vector<int> parts_of(int number) const;
+
+  /// F from the point to the source polygon numbered `source_number`.
+  /// Throws std::invalid_argument for an unknown source, a zero normal, or Kind::skeleton.
+  PointFormFactor evaluate(int source_number, const ReceiverPoint& at, const FormFactorMethod& method,
+                           Precision precision = {}, std::uint64_t seed = 0) const;
+
+  /// The exact visible regions of each part from p (what Kind::exact integrates).
+  std::vector<VisibleRegion> regions(int source_number, const Point_3& p) const;
+
+private:
+  const Scene* m_scene;
+  ExactViewer m_viewer;
+  mutable std::unique_ptr<RayCaster> m_rays;
+};
+
+} // namespace penumbra

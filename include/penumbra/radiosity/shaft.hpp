@@ -1,0 +1,44 @@
+#pragma once
+// Exact shaft culling: can anything in the scene block light between two polygons? The shaft is
+// the convex hull of the two polygons; every open segment between their interiors lies inside it,
+// so a polygon can block only if it meets the hull's interior. Decided exactly by separating
+// axes, so "nothing can block" is a proof, and the solver casts no visibility rays for that pair.
+// Ref: issue 7 item 5 (simulate only the effects a scene calls for); [HSA91] sec. 4 (visibility).
+
+#include "penumbra/exact/point.hpp"
+
+#include <memory>
+#include <span>
+#include <vector>
+
+namespace penumbra {
+
+struct Scene;
+
+/// Whether the convex polygon `blocker` (its vertices, coplanar) meets the interior of the convex
+/// hull of `a` ∪ `b`. Exact. Degenerate: a blocker touching the hull's boundary only (a wall
+/// sharing an edge with both polygons, a box resting on the floor next to the shaft) does not meet
+/// the interior; a flat hull (a and b coplanar) has no interior, so nothing meets it.
+/// Cost: O(n³ m) for n hull points and m blocker vertices (candidate separating axes from every
+/// triple of hull points and every pair of edges); used on bounding-box candidates only.
+bool meets_hull_interior(std::span<const Point_3> a, std::span<const Point_3> b, std::span<const Point_3> blocker);
+
+/// Per-scene shaft tests between polygon pairs, with a BVH for candidates.
+class ShaftCuller {
+public:
+  explicit ShaftCuller(const Scene& scene);
+  ~ShaftCuller();
+  /// Indices of the polygons (other than a and b) that may block light between polygons a and b:
+  /// empty means the pair is unoccluded, exactly. Each blocker is tested by its triangles.
+  std::vector<int> potential_blockers(int a, int b) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+/// Whether polygons a and b can exchange light at all: some point of each strictly in front of
+/// the other's plane (one-sided polygons). Exact.
+bool can_exchange(const Scene& scene, int a, int b);
+
+} // namespace penumbra

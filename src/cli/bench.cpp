@@ -1,0 +1,34 @@
+// penumbra bench NAME [--json] [--out DIR] [--points N] [--seed S]: benchmarks that print a table,
+// write CSV (and an SVG plot) into DIR, and measure ratios within one run (machines are noisy).
+#include "bench.hpp"
+#include "commands.hpp"
+
+#include <filesystem>
+#include <iostream>
+
+namespace penumbra::cli {
+
+void register_bench(CLI::App& app, Outcome& outcome) {
+  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff (built); predicates, skeleton, solve (not built yet)");
+  static BenchOptions options;
+  auto* opts = &options;
+  cmd->add_option("NAME", opts->name, "Benchmark name: ff")->required();
+  cmd->add_flag("--json", opts->json, "Print the results as JSON instead of a table");
+  cmd->add_option("--out", opts->out, "Folder for the CSV files and plots")->capture_default_str();
+  cmd->add_option("--points", opts->points, "Receiver points")->check(CLI::Range(1, 1000000))->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "Seed of the point and ray sampling")->capture_default_str();
+  cmd->add_option("--scene", opts->scene, "Scene (default: the Cornell box)")->capture_default_str();
+  cmd->callback([&outcome, opts] {
+    if (opts->name == "ff") {
+      std::filesystem::create_directories(opts->out);
+      outcome.code = bench_ff(*opts);
+    } else if (opts->name == "predicates" || opts->name == "skeleton" || opts->name == "solve") {
+      outcome.code = not_built(("bench " + opts->name).c_str(), "its module has not landed yet");
+    } else {
+      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff; later predicates, skeleton, solve)\n";
+      outcome.code = bad_input;
+    }
+  });
+}
+
+} // namespace penumbra::cli

@@ -1,0 +1,22 @@
+#pragma once
+// Options shared by the benchmarks of `penumbra bench`, and one entry point per benchmark.
+
+#include <cstdint>
+#include <string>
+
+namespace penumbra::cli {
+
+struct BenchOptions {
+  std::string name;
+  std::string out = "bench-out";
+  std::string scene; ///< empty: the embedded Cornell box
+  int points = 200;
+  std::uint64_t seed = 1;
+  bool json = false;
+};
+
+/// Fig. 10 of the paper on this machine: exact form factors (view + contour, and from a stored
+/// view) against jittered shadow rays, and double against MPFR. Returns an exit code.
+int bench_ff(const BenchOptions& options);
+
+} // namespace penumbra::cli

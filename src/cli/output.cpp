@@ -1,0 +1,65 @@
+#include "output.hpp"
+
+#include "penumbra/io/ply_writer.hpp"
+#include "penumbra/io/png_writer.hpp"
+#include "penumbra/radiosity/tone_map.hpp"
+#include "penumbra/render/renderer.hpp"
+#include "penumbra/scene/diagnostic.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+namespace penumbra::cli {
+
+RenderRequest parse_render_request(const std::string& camera, const std::string& size, const std::string& command) {
+  RenderRequest r;
+  std::string why;
+  if (!camera.empty()) {
+    r.camera = parse_camera(camera, &why);
+    if (!r.camera) throw InputError(FileLoc{command, 0, 0}, "bad_option", "--camera: '" + camera + "' " + why);
+  }
+  std::optional<ImageSize> s = parse_size(size, &why);
+  if (!s) throw InputError(FileLoc{command, 0, 0}, "bad_option", "--size: '" + size + "' " + why);
+  r.size = *s;
+  return r;
+}
+
+void write_outputs(const std::string& out, const Scene& scene, const SolutionMesh& mesh, const RenderRequest& render,
+                   Report& report, bool quiet) {
+  auto t0 = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(out);
+  ToneMap tone = ToneMap::for_solution(mesh);
+
+  // solution.ply: radiance and its tone-mapped sRGB colour per vertex
+  std::vector<PlyVertex> vertices(mesh.positions.size());
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    Rgb display = tone.display(mesh.radiance[i]);
+    for (std::size_t c = 0; c < 3; ++c) {
+      vertices[i].position[c] = static_cast<float>(mesh.positions[i][c]);
+      vertices[i].radiance[c] = static_cast<float>(mesh.radiance[i][c]);
+      vertices[i].colour[c] = encode_srgb(display[c]);
+    }
+  }
+  std::vector<PlyTriangle> triangles(mesh.triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    for (std::size_t k = 0; k < 3; ++k) triangles[t].vertices[k] = static_cast<std::uint32_t>(mesh.triangles[t][k]);
+    triangles[t].polygon = mesh.triangle_polygon[t];
+  }
+  write_ply(std::filesystem::path(out) / "solution.ply", vertices, triangles);
+
+  // render.png and render_mesh.png
+  Camera camera = render.camera ? *render.camera : default_camera(mesh);
+  write_png(std::filesystem::path(out) / "render.png", penumbra::render(mesh, camera, render.size.width, render.size.height, tone));
+  write_png(std::filesystem::path(out) / "render_mesh.png",
+            render_wireframe(mesh, camera, render.size.width, render.size.height, tone));
+  report.add_timing("output", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  report.memory_peak_bytes = peak_memory_bytes();
+  write_report(report, std::filesystem::path(out) / "report.json");
+  if (!quiet)
+    std::cerr << "wrote " << out << "/solution.ply, report.json, render.png, render_mesh.png (world adaptation "
+              << tone.world_adaptation_luminance() << " cd/m2)\n";
+  (void)scene;
+}
+
+} // namespace penumbra::cli

@@ -1,0 +1,122 @@
+// penumbra solve SCENE [--out DIR] [--method hsa91|vdhr] ...: solve, then write DIR/solution.ply,
+// DIR/report.json and DIR/render.png (DESIGN.md sec. 5, 6).
+#include "commands.hpp"
+#include "output.hpp"
+
+#include "penumbra/io/report.hpp"
+#include "penumbra/radiosity/hsa91.hpp"
+#include "penumbra/scene/obj_loader.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+namespace penumbra::cli {
+
+namespace {
+
+struct SolveOptions {
+  std::string scene, out = "penumbra-out", method = "hsa91", precision = "double", predicates = "exact", ff = "exact",
+                     camera, size = "512x512";
+  double eps = 0.02, min_area = 1e-4, tolerance = 1e-3;
+  int max_iterations = 30, threads = 2, rays = 16;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+};
+
+[[noreturn]] void bad_option(const std::string& option, const std::string& message) {
+  throw InputError(FileLoc{"penumbra solve", 0, 0}, "bad_option", option + ": " + message);
+}
+
+int run_solve(const SolveOptions& o) {
+  // Check the options before any work
+  if (o.method == "vdhr") bad_option("--method", "vdhr (the paper's algorithm) is not built yet (issues 5, 6); use hsa91");
+  if (o.precision != "double") bad_option("--precision", "hsa91 evaluates in double only");
+  if (o.predicates != "exact") bad_option("--predicates", "inexact predicates come with the skeleton (issue 6)");
+  if (o.ff != "exact") bad_option("--ff", "hsa91 uses the contour formula with ray-cast visibility; only 'exact' is accepted");
+  if (!(o.eps > 0) || !std::isfinite(o.eps)) bad_option("--eps", "must be a positive number");
+  if (!(o.min_area > 0 && o.min_area < 1)) bad_option("--min-area", "must lie in (0, 1): a fraction of the scene's area");
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) bad_option("--tolerance", "must be a positive number");
+  if (o.max_iterations < 1) bad_option("--max-iterations", "must be at least 1");
+  if (o.threads < 1 || o.threads > 256) bad_option("--threads", "must lie in 1..256");
+  if (o.rays < 1 || o.rays > 1000000) bad_option("--rays", "must lie in 1..1000000");
+  RenderRequest render = parse_render_request(o.camera, o.size, "penumbra solve");
+
+  Report report;
+  report.scene = o.scene;
+  report.method = o.method;
+  report.options = {{"eps", std::to_string(o.eps)},         {"min_area", std::to_string(o.min_area)},
+                    {"tolerance", std::to_string(o.tolerance)}, {"max_iterations", std::to_string(o.max_iterations)},
+                    {"rays_per_link", std::to_string(o.rays)},  {"threads", std::to_string(o.threads)},
+                    {"seed", std::to_string(o.seed)},           {"size", o.size}};
+  auto t0 = std::chrono::steady_clock::now();
+  Scene scene = load_scene(o.scene);
+  report.add_timing("load", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  for (const Diagnostic& w : scene.warnings) {
+    report.warnings.push_back(format(w));
+    if (!o.quiet) std::cerr << format(w) << '\n';
+  }
+
+  Hsa91Options so;
+  so.eps = o.eps;
+  so.min_area = o.min_area;
+  so.tolerance = o.tolerance;
+  so.max_iterations = o.max_iterations;
+  so.threads = o.threads;
+  so.rays_per_link = o.rays;
+  so.seed = o.seed;
+  Progress progress;
+  if (!o.quiet) progress = [](const std::string& line) { std::cerr << line << '\n'; };
+  Hsa91Result result = solve_hsa91(scene, so, progress);
+
+  for (const auto& [phase, seconds] : result.stats.timings) report.add_timing(phase, seconds);
+  report.add_count("polygons", scene.polygons.size());
+  report.add_count("elements", result.stats.elements);
+  report.add_count("leaf_triangles", result.stats.leaves);
+  report.add_count("vertices", result.mesh.positions.size());
+  report.add_count("polygon_polygon_links", result.stats.links);
+  report.add_count("point_polygon_links", 0);
+  report.add_count("iterations", static_cast<std::uint64_t>(result.stats.iterations));
+  report.add_count("visibility_rays", result.stats.rays);
+  report.add_count("pairs.facing", result.stats.pairs_facing);
+  report.add_count("pairs.facing_away", result.stats.pairs_facing_away);
+  report.add_count("pairs.unoccluded", result.stats.pairs_unoccluded);
+  report.add_count("pairs.maybe_occluded", result.stats.pairs_maybe_occluded);
+  report.effects = result.effects;
+  report.energy = result.energy;
+
+  write_outputs(o.out, scene, result.mesh, render, report, o.quiet);
+  return ok;
+}
+
+} // namespace
+
+void register_solve(CLI::App& app, Outcome& outcome) {
+  auto* cmd = app.add_subcommand("solve", "Solve a scene's radiosity; writes solution.ply, report.json, render.png");
+  static SolveOptions options;
+  auto* opts = &options;
+  cmd->add_option("SCENE", opts->scene, "OBJ scene file")->required();
+  cmd->add_option("--out", opts->out, "Output folder")->capture_default_str();
+  cmd->add_option("--method", opts->method, "vdhr (the paper's algorithm) or hsa91 (the baseline)")
+      ->check(CLI::IsMember({"vdhr", "hsa91"}))
+      ->capture_default_str();
+  cmd->add_option("--eps", opts->eps, "Refinement threshold: relative BF error (hsa91), perceptual (vdhr)")->capture_default_str();
+  cmd->add_option("--min-area", opts->min_area, "Smallest element, as a fraction of the scene's area")->capture_default_str();
+  cmd->add_option("--tolerance", opts->tolerance, "Stop when radiosity changes by less than this, relative")->capture_default_str();
+  cmd->add_option("--max-iterations", opts->max_iterations, "Stop after N iterations")->capture_default_str();
+  cmd->add_option("--rays", opts->rays, "Shadow rays per link that may be occluded")->capture_default_str();
+  cmd->add_option("--precision", opts->precision, "double or mpfr:BITS")->capture_default_str();
+  cmd->add_option("--predicates", opts->predicates, "exact or inexact")
+      ->check(CLI::IsMember({"exact", "inexact"}))
+      ->capture_default_str();
+  cmd->add_option("--ff", opts->ff, "exact or rays:N")->capture_default_str();
+  cmd->add_option("--camera", opts->camera, "EX,EY,EZ,TX,TY,TZ,UX,UY,UZ,FOVY (default: one that frames the scene)");
+  cmd->add_option("--size", opts->size, "WxH of render.png")->capture_default_str();
+  cmd->add_option("--threads", opts->threads, "Worker threads")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "Seed of the visibility rays")->capture_default_str();
+  cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
+  cmd->callback([&outcome, opts] { outcome.code = run_solve(*opts); });
+}
+
+} // namespace penumbra::cli
