@@ -20,6 +20,19 @@ endif()
 if(PENUMBRA_SANITIZE OR PENUMBRA_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # CGAL's arrangements trip UBSan's vptr check by design (cmake/sanitizer_ignorelist.txt says why).
+  # Clang exempts that one header; GCC has no ignore lists, so it loses the vptr check altogether.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/cmake/sanitizer_ignorelist.txt)
+  else()
+    add_compile_options(-fno-sanitize=vptr)
+  endif()
+endif()
+# The sanitizer build optimizes less and keeps line tables only (-O1 -g1, after the build type's
+# flags so they win): stack traces still name file and line, and CGAL's templates compile in about
+# half the time -O2 -g takes under ASan and UBSan. Fuzz builds keep the build type's -O2 for speed.
+if(PENUMBRA_SANITIZE)
+  add_compile_options(-O1 -g1)
 endif()
 
 # libFuzzer needs clang; every target gets coverage instrumentation, the fuzz_* binaries link the

@@ -19,4 +19,8 @@ struct BenchOptions {
 /// view) against jittered shadow rays, and double against MPFR. Returns an exit code.
 int bench_ff(const BenchOptions& options);
 
+/// The hsa91 solve of the scene (default: the Cornell box) with and without exact shaft culling:
+/// time, links, elements, rays, peak memory. Returns an exit code.
+int bench_solve(const BenchOptions& options);
+
 } // namespace penumbra::cli

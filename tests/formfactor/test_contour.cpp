@@ -324,6 +324,9 @@ TEST_CASE("F is unchanged by exact rigid motions, mirrors and scalings", "[formf
     if (t.is_mirror()) image = reversed(image);
     const Vector_3 tn = t(p + n) - t(p);
     const ContourResult<Real> g = contour_form_factor(region({image}), t(p), tn);
+    RC_LOG() << "transform perm " << t.perm[0] << t.perm[1] << t.perm[2] << " sign " << t.sign[0] << t.sign[1] << t.sign[2]
+             << " scale 2^" << t.scale_log2 << " shift " << t.shift[0] << ',' << t.shift[1] << ',' << t.shift[2]
+             << "; positions " << static_cast<int>(f.position) << " " << static_cast<int>(g.position) << " values " << f.value << " " << g.value << " tn " << tn.x << "," << tn.y << "," << tn.z << "\n";
     RC_ASSERT(f.position == g.position);
     RC_ASSERT(f.tags == g.tags);
     RC_ASSERT(f.clipped == g.clipped);

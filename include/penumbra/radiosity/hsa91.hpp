@@ -25,6 +25,7 @@ struct Hsa91Options {
   int max_iterations = 30;
   int threads = 2;
   std::uint64_t seed = 1;
+  bool shaft_culling = true;  ///< false: cast visibility rays for every pair (to measure what culling saves)
 };
 
 /// What the solver did, for report.json.
