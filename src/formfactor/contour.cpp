@@ -33,11 +33,16 @@ void DegeneracySet::count_into(DegeneracyCounts& counts) const {
 
 std::string_view to_string(PointPosition p) {
   switch (p) {
-  case PointPosition::in_front: return "in_front";
-  case PointPosition::behind: return "behind";
-  case PointPosition::in_plane: return "in_plane";
-  case PointPosition::on_edge_line: return "on_edge_line";
-  case PointPosition::at_vertex: return "at_vertex";
+  case PointPosition::in_front:
+    return "in_front";
+  case PointPosition::behind:
+    return "behind";
+  case PointPosition::in_plane:
+    return "in_plane";
+  case PointPosition::on_edge_line:
+    return "on_edge_line";
+  case PointPosition::at_vertex:
+    return "at_vertex";
   }
   return "?";
 }

@@ -81,8 +81,7 @@ MpfrContourResult contour_form_factor_mpfr(const Point_3& plane_point, const Vec
   return r;
 }
 
-MpfrContourResult contour_form_factor_mpfr(const Region3& region, const Point_3& p, const Vector_3& n,
-                                           unsigned bits) {
+MpfrContourResult contour_form_factor_mpfr(const Region3& region, const Point_3& p, const Vector_3& n, unsigned bits) {
   return contour_form_factor_mpfr(region.plane_point, region.normal, region.loops, p, n, bits);
 }
 

@@ -85,7 +85,8 @@ struct RayCaster::Impl {
 
   void check(const char* what) const {
     RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(e) + ")");
+    if (e != RTC_ERROR_NONE)
+      throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(e) + ")");
   }
 };
 
@@ -134,8 +135,8 @@ RayCaster::RayCaster(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
     RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
     float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                                                             3 * sizeof(float), vertices.size() / 3));
-    unsigned* ib = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), indices.size() / 3));
+    unsigned* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                  3 * sizeof(unsigned), indices.size() / 3));
     m.check("buffer allocation");
     std::copy(vertices.begin(), vertices.end(), vb);
     std::copy(indices.begin(), indices.end(), ib);
@@ -154,7 +155,8 @@ RayCaster& RayCaster::operator=(RayCaster&&) noexcept = default;
 
 int RayCaster::polygon_count() const { return static_cast<int>(m_impl->sources.size()); }
 
-bool RayCaster::occluded(const std::array<double, 3>& a, const std::array<double, 3>& b, int ignore_a, int ignore_b) const {
+bool RayCaster::occluded(const std::array<double, 3>& a, const std::array<double, 3>& b, int ignore_a,
+                         int ignore_b) const {
   FilterContext fc;
   rtcInitIntersectContext(&fc.context);
   fc.triangle_polygon = &m_impl->triangle_polygon;
@@ -217,7 +219,8 @@ RayEstimate RayCaster::estimate(int source, const Point_3& p, const Vector_3& n,
     }
     // Map it to the polygon, area-uniformly: u picks the triangle and the distance from its first vertex
     const double a = u * total;
-    std::size_t t = static_cast<std::size_t>(std::upper_bound(s.cumulative.begin(), s.cumulative.end(), a) - s.cumulative.begin());
+    std::size_t t =
+        static_cast<std::size_t>(std::upper_bound(s.cumulative.begin(), s.cumulative.end(), a) - s.cumulative.begin());
     t = std::clamp<std::size_t>(t, 1, s.triangles.size()) - 1;
     const double span = s.cumulative[t + 1] - s.cumulative[t];
     const double ut = span > 0 ? std::clamp((a - s.cumulative[t]) / span, 0.0, 1.0) : 0.0;
@@ -225,7 +228,10 @@ RayEstimate RayCaster::estimate(int source, const Point_3& p, const Vector_3& n,
     const std::array<Vec, 3>& tri = s.triangles[t];
     const double wa = 1 - su, wb = su * (1 - v), wc = su * v;
     Vec q;
-    for (int i = 0; i < 3; ++i) q[static_cast<std::size_t>(i)] = wa * tri[0][static_cast<std::size_t>(i)] + wb * tri[1][static_cast<std::size_t>(i)] + wc * tri[2][static_cast<std::size_t>(i)];
+    for (int i = 0; i < 3; ++i)
+      q[static_cast<std::size_t>(i)] = wa * tri[0][static_cast<std::size_t>(i)] +
+                                       wb * tri[1][static_cast<std::size_t>(i)] +
+                                       wc * tri[2][static_cast<std::size_t>(i)];
 
     // Weigh it by the two clamped cosines over π r²
     const Vec d = sub(q, pd);

@@ -59,11 +59,11 @@ inline std::vector<Point_3> reversed(std::vector<Point_3> loop) {
 inline std::vector<std::vector<Point_3>> inward_box(const Point_3& lo, const Point_3& hi) {
   const Rational dx = hi.x - lo.x, dy = hi.y - lo.y, dz = hi.z - lo.z;
   const Vector_3 X{dx, 0, 0}, Y{0, dy, 0}, Z{0, 0, dz};
-  return {quad(lo, X, Y),                        // z = lo, facing +z
-          quad(Point_3{lo.x, lo.y, hi.z}, Y, X), // z = hi, facing -z
-          quad(lo, Y, Z),                        // x = lo, facing +x
-          quad(Point_3{hi.x, lo.y, lo.z}, Z, Y), // x = hi, facing -x
-          quad(lo, Z, X),                        // y = lo, facing +y
+  return {quad(lo, X, Y),                         // z = lo, facing +z
+          quad(Point_3{lo.x, lo.y, hi.z}, Y, X),  // z = hi, facing -z
+          quad(lo, Y, Z),                         // x = lo, facing +x
+          quad(Point_3{hi.x, lo.y, lo.z}, Z, Y),  // x = hi, facing -x
+          quad(lo, Z, X),                         // y = lo, facing +y
           quad(Point_3{lo.x, hi.y, lo.z}, X, Z)}; // y = hi, facing -y
 }
 

@@ -1,9 +1,9 @@
 // The contour formula against closed forms (Howell's catalogue), enclosure closure, the exact
 // degenerate positions, additivity and invariance. Expected values come from mathematics
 // (../shared/notes/reference-values.md sec. 4), never from the program's output.
+#include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/formfactor/contour.hpp"
 #include "penumbra/formfactor/contour_mpfr.hpp"
-#include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/scene/obj_loader.hpp"
 
 #include "closed_forms.hpp"
@@ -31,6 +31,14 @@ std::vector<Point_3> ceiling_rect(const Rational& x0, const Rational& x1, const 
 
 Rational q(const char* text) { return parse_decimal(text).value; }
 
+/// k/d in lowest terms: gmpxx's Rational(k, d) does not canonicalize, and GMP's comparisons of
+/// non-canonical values are wrong (2/2 != 1).
+Rational fraction(int k, int d) {
+  Rational r(k, d);
+  r.canonicalize();
+  return r;
+}
+
 } // namespace
 
 TEST_CASE("differential element to a parallel rectangle, normal through a corner", "[formfactor][closed_form]") {
@@ -48,9 +56,9 @@ TEST_CASE("differential element to parallel rectangles anywhere, by superpositio
   // Signed corner rectangles (reference-values.md sec. 4.1); the receiver normal need not be unit
   const struct {
     const char *px, *py, *x0, *x1, *y0, *y1, *c;
-  } cases[] = {{"0", "0", "-1", "1", "-1", "1", "2"},         {"0.3", "-0.4", "-1", "2", "0.5", "1.5", "0.7"},
-               {"5", "5", "-1", "1", "-1", "1", "1"},         {"0", "0", "-1000", "1000", "-1000", "1000", "1"},
-               {"0.5", "0.5", "0", "1", "0", "1", "0.001"},   {"1", "0.5", "0", "1", "0", "1", "0.01"},
+  } cases[] = {{"0", "0", "-1", "1", "-1", "1", "2"},          {"0.3", "-0.4", "-1", "2", "0.5", "1.5", "0.7"},
+               {"5", "5", "-1", "1", "-1", "1", "1"},          {"0", "0", "-1000", "1000", "-1000", "1000", "1"},
+               {"0.5", "0.5", "0", "1", "0", "1", "0.001"},    {"1", "0.5", "0", "1", "0", "1", "0.01"},
                {"100.25", "-3", "99", "101", "-4", "-2", "3"}, {"0", "0", "10", "11", "10", "11", "1"}};
   for (const auto& k : cases) {
     Region3 r = region({ceiling_rect(q(k.x0), q(k.x1), q(k.y0), q(k.y1), q(k.c))});
@@ -127,7 +135,8 @@ TEST_CASE("a non-convex source straddling the receiver's plane", "[formfactor][c
   //   z=-1  |  +--+  |
   //   z=-2  +--------+
   //        x=0 1  2  3
-  std::vector<Point_3> cup = {{0, 1, -2}, {3, 1, -2}, {3, 1, 2}, {2, 1, 2}, {2, 1, -1}, {1, 1, -1}, {1, 1, 2}, {0, 1, 2}};
+  std::vector<Point_3> cup = {{0, 1, -2}, {3, 1, -2}, {3, 1, 2}, {2, 1, 2},
+                              {2, 1, -1}, {1, 1, -1}, {1, 1, 2}, {0, 1, 2}};
   Region3 r = region({cup});
   REQUIRE(sgn(r.normal.y) < 0);
   Region3 left = region({quad(Point_3{0, 1, 0}, Vector_3{1, 0, 0}, Vector_3{0, 0, 2})});
@@ -156,7 +165,8 @@ TEST_CASE("closure: inside a closed box the walls' form factors sum to 1", "[for
   const Point_3 lo{-1, -1, -2}, hi{2, 3, 1};
   std::vector<Region3> walls;
   for (std::vector<Point_3>& w : inward_box(lo, hi)) walls.push_back(region({std::move(w)}));
-  const Point_3 points[] = {{0, 0, 0}, {Rational(1, 3), Rational(1, 7), Rational(-1, 5)}, {q("1.999"), q("2.999"), q("0.999")}};
+  const Point_3 points[] = {
+      {0, 0, 0}, {Rational(1, 3), Rational(1, 7), Rational(-1, 5)}, {q("1.999"), q("2.999"), q("0.999")}};
   const Vector_3 normals[] = {{0, 0, 1}, {1, 1, 1}, {-3, 2, 7}, {0, -1, 0}, {1, 0, 0}, {5, -11, 2}};
   for (const Point_3& p : points)
     for (const Vector_3& n : normals) {
@@ -180,7 +190,7 @@ TEST_CASE("closure in random boxes, points and normals", "[formfactor][closure][
     const Point_3 lo{std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)};
     const Point_3 hi{std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)};
     // An interior point: a convex combination with weights k/64, 0 < k < 64, per axis
-    auto inside = [](const Rational& l, const Rational& h, int k) -> Rational { return l + Rational(k, 64) * (h - l); };
+    auto inside = [](const Rational& l, const Rational& h, int k) -> Rational { return l + fraction(k, 64) * (h - l); };
     const Point_3 p{inside(lo.x, hi.x, *rc::gen::inRange(1, 64)), inside(lo.y, hi.y, *rc::gen::inRange(1, 64)),
                     inside(lo.z, hi.z, *rc::gen::inRange(1, 64))};
     const Vector_3 n = *lattice_point(3) - Point_3{0, 0, 0};
@@ -203,16 +213,19 @@ TEST_CASE("closure with an inner blocker, visible regions by hand", "[formfactor
   const Point_3 p{1, 2, 1};
   const Rational bx0 = q("1.2"), bx1 = q("1.6"), by0 = q("1.8"), by1 = q("2.2"), bz = 2;
   auto project = [&](const Rational& x, const Rational& c) -> Rational { return c + 3 * (x - c); };
-  std::vector<Point_3> shadow = ceiling_rect(project(bx0, p.x), project(bx1, p.x), project(by0, p.y), project(by1, p.y), 4);
+  std::vector<Point_3> shadow =
+      ceiling_rect(project(bx0, p.x), project(bx1, p.x), project(by0, p.y), project(by1, p.y), 4);
   CHECK(shadow[0] == Point_3{q("1.6"), q("1.4"), 4});
 
   std::vector<Region3> visible;
   for (std::size_t i = 0; i < walls.size(); ++i) {
-    if (i == 1) visible.push_back(region({walls[i], reversed(shadow)})); // the ceiling, with its hole
-    else visible.push_back(region({walls[i]}));
+    if (i == 1)
+      visible.push_back(region({walls[i], reversed(shadow)})); // the ceiling, with its hole
+    else
+      visible.push_back(region({walls[i]}));
   }
-  visible.push_back(region({ceiling_rect(bx0, bx1, by0, by1, bz)}));                   // blocker, facing down
-  visible.push_back(region({reversed(ceiling_rect(bx0, bx1, by0, by1, bz))}));         // blocker, facing up
+  visible.push_back(region({ceiling_rect(bx0, bx1, by0, by1, bz)}));           // blocker, facing down
+  visible.push_back(region({reversed(ceiling_rect(bx0, bx1, by0, by1, bz))})); // blocker, facing up
   const Vector_3 normals[] = {{0, 0, 1}, {0, 0, -1}, {1, 2, 3}, {-1, 0, 1}, {3, -1, -2}};
   for (const Vector_3& n : normals) {
     double sum = 0;
@@ -226,7 +239,8 @@ TEST_CASE("closure with an inner blocker, visible regions by hand", "[formfactor
 
 TEST_CASE("a region with a hole: the square annulus against closed forms", "[formfactor][closed_form]") {
   // Source [-1,1]^2 at z = 2 minus [-1/2,1/2]^2: 4 (F_corner(1/2,1/2) - F_corner(1/4,1/4))
-  Region3 r = region({ceiling_rect(-1, 1, -1, 1, 2), reversed(ceiling_rect(Rational(-1, 2), Rational(1, 2), Rational(-1, 2), Rational(1, 2), 2))});
+  Region3 r = region({ceiling_rect(-1, 1, -1, 1, 2),
+                      reversed(ceiling_rect(Rational(-1, 2), Rational(1, 2), Rational(-1, 2), Rational(1, 2), 2))});
   CHECK(ff(r, origin, up) == Approx(4 * (parallel_corner(0.5, 0.5) - parallel_corner(0.25, 0.25))).epsilon(1e-13));
 }
 
@@ -288,7 +302,7 @@ TEST_CASE("splitting a source into two polygons: F1 + F2 = F", "[formfactor][pro
     const Vector_3 n = *lattice_point(2) - Point_3{0, 0, 0};
     RC_PRE(!n.is_zero());
     const int k = *rc::gen::inRange(1, 16);
-    const Point_3 m = a + Rational(k, 16) * (b - a);
+    const Point_3 m = a + fraction(k, 16) * (b - a);
     Region3 whole = region({{a, b, c}});
     RC_PRE(sgn(dot(whole.normal, p - a)) > 0);
     const double f = ff(whole, p, n);
@@ -303,7 +317,7 @@ TEST_CASE("F is unchanged by exact rigid motions, mirrors and scalings", "[formf
   rc::prop("a lattice quad seen from a lattice point", [] {
     const Point_3 a = *lattice_point(3), b = *lattice_point(3), c = *lattice_point(3);
     RC_PRE(!collinear(a, b, c));
-    const Point_3 d = a + Rational(*rc::gen::inRange(1, 4), 2) * (c - b); // a trapezoid: AD parallel to BC
+    const Point_3 d = a + fraction(*rc::gen::inRange(1, 4), 2) * (c - b); // a trapezoid: AD parallel to BC
     const Point_3 p = *lattice_point(5);
     const Vector_3 n = *lattice_point(2) - Point_3{0, 0, 0};
     RC_PRE(!n.is_zero());
@@ -324,16 +338,14 @@ TEST_CASE("F is unchanged by exact rigid motions, mirrors and scalings", "[formf
     if (t.is_mirror()) image = reversed(image);
     const Vector_3 tn = t(p + n) - t(p);
     const ContourResult<Real> g = contour_form_factor(region({image}), t(p), tn);
-    RC_LOG() << "transform perm " << t.perm[0] << t.perm[1] << t.perm[2] << " sign " << t.sign[0] << t.sign[1] << t.sign[2]
-             << " scale 2^" << t.scale_log2 << " shift " << t.shift[0] << ',' << t.shift[1] << ',' << t.shift[2]
-             << "; positions " << static_cast<int>(f.position) << " " << static_cast<int>(g.position) << " values " << f.value << " " << g.value << " tn " << tn.x << "," << tn.y << "," << tn.z << "\n";
     RC_ASSERT(f.position == g.position);
     RC_ASSERT(f.tags == g.tags);
     RC_ASSERT(f.clipped == g.clipped);
     RC_ASSERT(std::abs(f.value - g.value) <= 1e-15);
   });
   rc::prop("the non-convex cup, whose clip runs back and forth along the clip line", [] {
-    const std::vector<Point_3> cup = {{0, 1, -2}, {3, 1, -2}, {3, 1, 2}, {2, 1, 2}, {2, 1, -1}, {1, 1, -1}, {1, 1, 2}, {0, 1, 2}};
+    const std::vector<Point_3> cup = {{0, 1, -2}, {3, 1, -2}, {3, 1, 2}, {2, 1, 2},
+                                      {2, 1, -1}, {1, 1, -1}, {1, 1, 2}, {0, 1, 2}};
     const Point_3 p = *lattice_point(5);
     const Vector_3 n = *lattice_point(2) - Point_3{0, 0, 0};
     RC_PRE(!n.is_zero());

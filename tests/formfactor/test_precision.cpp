@@ -53,7 +53,8 @@ Rational pow2(int e) {
 /// A dyadic rational: m / 2^k, m uniform in [-2^k range, 2^k range].
 Rational dyadic(std::mt19937_64& rng, double range, int k = 20) {
   const long long scale = 1LL << k;
-  std::uniform_int_distribution<long long> d(-static_cast<long long>(range * scale), static_cast<long long>(range * scale));
+  std::uniform_int_distribution<long long> d(-static_cast<long long>(range * scale),
+                                             static_cast<long long>(range * scale));
   return Rational(mpz_class(std::to_string(d(rng))), mpz_class(std::to_string(scale)));
 }
 
@@ -120,12 +121,19 @@ TEST_CASE("double agrees with MPFR-256 on random and grazing configurations", "[
     for (int e = 4; e <= 40; e += 3) {
       const Rational slope = pow2(-e);
       // Square x in [1,2], y in [-1/2,1/2], in the plane z = slope * x, facing the origin (up side down)
-      std::vector<Point_3> sq = {{1, Rational(-1, 2), slope}, {1, Rational(1, 2), slope}, {2, Rational(1, 2), 2 * slope}, {2, Rational(-1, 2), 2 * slope}};
+      std::vector<Point_3> sq = {{1, Rational(-1, 2), slope},
+                                 {1, Rational(1, 2), slope},
+                                 {2, Rational(1, 2), 2 * slope},
+                                 {2, Rational(-1, 2), 2 * slope}};
       Region3 r = region({sq});
       if (sgn(dot(r.normal, Point_3{0, 0, 0} - sq[0])) < 0) r = region({reversed(sq)});
-      for (const Vector_3& n : {Vector_3{0, 0, 1}, Vector_3{0, 1, 1}, Vector_3{1, 0, 1}}) compare(w, r, Point_3{0, 0, 0}, n);
+      for (const Vector_3& n : {Vector_3{0, 0, 1}, Vector_3{0, 1, 1}, Vector_3{1, 0, 1}})
+        compare(w, r, Point_3{0, 0, 0}, n);
       // and straddling: lowered so the receiver's plane cuts it
-      std::vector<Point_3> cut = {{1, Rational(-1, 2), -slope}, {1, Rational(1, 2), -slope}, {2, Rational(1, 2), 2 * slope}, {2, Rational(-1, 2), 2 * slope}};
+      std::vector<Point_3> cut = {{1, Rational(-1, 2), -slope},
+                                  {1, Rational(1, 2), -slope},
+                                  {2, Rational(1, 2), 2 * slope},
+                                  {2, Rational(-1, 2), 2 * slope}};
       Region3 rc = region({cut});
       if (sgn(dot(rc.normal, Point_3{0, 0, 0} - cut[0])) < 0) rc = region({reversed(cut)});
       compare(w, rc, Point_3{0, 0, 0}, Vector_3{0, 0, 1});

@@ -47,7 +47,8 @@ std::vector<Point_3> ceiling_rect(const Rational& x0, const Rational& x1, const 
 double mean_error(const RayCaster& rc, int source, const Point_3& p, const Vector_3& n, int rays, double exact,
                   Visibility v, int seeds = 20) {
   double sum = 0;
-  for (int s = 0; s < seeds; ++s) sum += std::abs(rc.estimate(source, p, n, rays, 1000 + static_cast<std::uint64_t>(s), v).value - exact);
+  for (int s = 0; s < seeds; ++s)
+    sum += std::abs(rc.estimate(source, p, n, rays, 1000 + static_cast<std::uint64_t>(s), v).value - exact);
   return sum / seeds;
 }
 
@@ -78,7 +79,8 @@ TEST_CASE("rays converge to the exact unoccluded value", "[formfactor][rays]") {
   RayCaster rc(s);
   REQUIRE(rc.polygon_count() == 2);
   const Region3 light = whole_polygon(s, s.polygons[0]);
-  for (const Point_3& p : {Point_3{0, 0, 0}, Point_3{Rational(1, 5), Rational(1, 10), 0}, Point_3{3, 1, Rational(1, 2)}}) {
+  for (const Point_3& p :
+       {Point_3{0, 0, 0}, Point_3{Rational(1, 5), Rational(1, 10), 0}, Point_3{3, 1, Rational(1, 2)}}) {
     const Vector_3 n{0, 0, 1};
     const double exact = contour_form_factor(light, p, n).value;
     check_convergence(rc, 0, p, n, exact, Visibility::unoccluded, "unoccluded");
@@ -98,7 +100,8 @@ TEST_CASE("rays converge to the exact value behind a parallel square blocker", "
   const Scene s = load_ok(blocker_scene);
   RayCaster rc(s);
   for (const Point_3& p : {Point_3{0, 0, 0}, Point_3{Rational(1, 5), Rational(1, 10), 0}}) {
-    const Rational x0 = Rational(-1, 2) - p.x, x1 = Rational(1, 2) - p.x, y0 = Rational(-1, 2) - p.y, y1 = Rational(1, 2) - p.y;
+    const Rational x0 = Rational(-1, 2) - p.x, x1 = Rational(1, 2) - p.x, y0 = Rational(-1, 2) - p.y,
+                   y1 = Rational(1, 2) - p.y;
     const Region3 visible = region({ceiling_rect(-1, 1, -1, 1, 2), reversed(ceiling_rect(x0, x1, y0, y1, 2))});
     const Vector_3 n{0, 0, 1};
     const double exact = contour_form_factor(visible, p, n).value;
@@ -164,7 +167,8 @@ f 13 14 15 16
   CHECK(occluded.value == unoccluded.value);
 }
 
-TEST_CASE("the Cornell floor point under the light: unoccluded value and the tall block's shadow", "[formfactor][rays][cornell]") {
+TEST_CASE("the Cornell floor point under the light: unoccluded value and the tall block's shadow",
+          "[formfactor][rays][cornell]") {
   // reference-values.md sec. 4.6: unoccluded F = 0.0142069579317126892879958969815; an exact
   // 41 x 41 sampling found 444/1681 (26.4%) of the sight lines to the light blocked by the tall block.
   const Scene s = load_scene(source_path("scenes/cornell_box.obj")); // no contact detection needed

@@ -73,11 +73,11 @@ std::string_view to_string(PointPosition p);
 /// The result of one contour evaluation in number type T.
 template <class T>
 struct ContourResult {
-  T value{};                              ///< the form factor, in [0, 1] up to evaluation rounding
-  T magnitude{};                          ///< Σ|term_i|/2π >= value: the sum's condition (see contour_form_factor)
+  T value{};     ///< the form factor, in [0, 1] up to evaluation rounding
+  T magnitude{}; ///< Σ|term_i|/2π >= value: the sum's condition (see contour_form_factor)
   PointPosition position = PointPosition::in_front;
-  DegeneracySet tags;                     ///< point_on_source_plane, point_on_source_edge, grazing
-  bool clipped = false;                   ///< the receiver's tangent plane cut the region (exactly)
+  DegeneracySet tags;   ///< point_on_source_plane, point_on_source_edge, grazing
+  bool clipped = false; ///< the receiver's tangent plane cut the region (exactly)
 };
 
 /// Point-to-region form factor from the receiver point p with normal n (need not be unit) to the
@@ -96,9 +96,9 @@ struct ContourResult {
 /// evaluated in double, cross products with fused multiply-adds. Bound (measured against MPFR-256
 /// on random and grazing configurations, docs/formfactor.md):
 ///     |value - F| <= 8 u magnitude,  u = 2^-53
-/// (magnitude <= 1 for a convex region, so <= 1e-15 there). An absolute bound: when F is much smaller than `magnitude` (the terms cancel: p just off the
-/// source's plane, a small source far off the normal) the relative error is about u magnitude / F.
-/// Degenerate (explicit rules, tagged):
+/// (magnitude <= 1 for a convex region, so <= 1e-15 there). An absolute bound: when F is much smaller than `magnitude`
+/// (the terms cancel: p just off the source's plane, a small source far off the normal) the relative error is about u
+/// magnitude / F. Degenerate (explicit rules, tagged):
 /// - p in the source's plane: F = 0, point_on_source_plane; on an edge's line also
 ///   point_on_source_edge (an edge's line lies in the plane, so that is the only way p can meet it);
 ///   position says which (in_plane, on_edge_line, at_vertex).
@@ -128,9 +128,9 @@ std::optional<Precision> parse_precision(std::string_view text);
 
 /// A form factor evaluated at a chosen precision, for the CLI and reports.
 struct FormFactorValue {
-  Real value = 0;                   ///< the value at the chosen precision, rounded to double
-  Real difference_from_double = 0;  ///< (value at the chosen precision) - (double evaluation); 0 for double
-  std::string text;                 ///< the value in decimal, all digits the precision carries
+  Real value = 0;                  ///< the value at the chosen precision, rounded to double
+  Real difference_from_double = 0; ///< (value at the chosen precision) - (double evaluation); 0 for double
+  std::string text;                ///< the value in decimal, all digits the precision carries
   PointPosition position = PointPosition::in_front;
   DegeneracySet tags;
   bool clipped = false;

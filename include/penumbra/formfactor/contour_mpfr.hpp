@@ -14,12 +14,12 @@ namespace penumbra {
 using Mpfr = boost::multiprecision::mpfr_float;
 
 struct MpfrContourResult : ContourResult<Mpfr> {
-  unsigned bits = 0;                ///< the precision used (at least the one asked for)
-  Real value_as_double = 0;         ///< `value` rounded to double
-  Real double_value = 0;            ///< the double evaluation of the same contour
-  Real double_magnitude = 0;        ///< its `magnitude`
-  Real difference_from_double = 0;  ///< value - double_value, rounded to double
-  std::string text;                 ///< `value` in decimal with all its digits
+  unsigned bits = 0;               ///< the precision used (at least the one asked for)
+  Real value_as_double = 0;        ///< `value` rounded to double
+  Real double_value = 0;           ///< the double evaluation of the same contour
+  Real double_magnitude = 0;       ///< its `magnitude`
+  Real difference_from_double = 0; ///< value - double_value, rounded to double
+  std::string text;                ///< `value` in decimal with all its digits
 };
 
 /// contour_form_factor (contour.hpp) evaluated with at least `bits` bits of MPFR precision, and in
@@ -28,8 +28,7 @@ struct MpfrContourResult : ContourResult<Mpfr> {
 /// serialised by a mutex and the previous default precision is restored afterwards.
 /// Throws std::invalid_argument if a normal is zero or bits is below 2.
 /// Cost: MPFR arithmetic, about 10 µs an edge at 256 bits.
-MpfrContourResult contour_form_factor_mpfr(const Region3& region, const Point_3& p, const Vector_3& n,
-                                           unsigned bits);
+MpfrContourResult contour_form_factor_mpfr(const Region3& region, const Point_3& p, const Vector_3& n, unsigned bits);
 
 MpfrContourResult contour_form_factor_mpfr(const Point_3& plane_point, const Vector_3& source_normal,
                                            std::span<const std::vector<Point_3>> loops, const Point_3& p,
