@@ -26,7 +26,11 @@ int bench_solve(const BenchOptions& o) {
     Hsa91Stats stats;
     EnergyBalance energy;
   };
-  std::vector<Run> runs = {{"hsa91, exact shaft culling", true}, {"hsa91, rays for every pair", false}};
+  std::vector<Run> runs(2);
+  runs[0].name = "hsa91, exact shaft culling";
+  runs[0].culling = true;
+  runs[1].name = "hsa91, rays for every pair";
+  runs[1].culling = false;
   for (Run& run : runs) {
     Hsa91Options options;
     options.seed = o.seed;
