@@ -341,6 +341,32 @@ private:
     return b_max > 0 ? change / b_max : 0;
   }
 
+  /// After the direct gather: every further bounce multiplies reflected radiosity by at most ρ_max
+  /// (a receiver's form factors sum to at most 1), so all interreflection adds at most
+  /// ρ_max/(1-ρ_max) · max(ρ H). If that is below eps of the mean radiosity of the lit surfaces (the
+  /// adaptation level the eye sees), no bounce can be seen: skip them (issue 7 item 5).
+  void skip_invisible_bounces() {
+    double rho_max = 0, reflected_max = 0, weighted = 0, area = 0;
+    for (const Element& e : m_elements) {
+      if (!e.leaf()) continue;
+      for (std::size_t c = 0; c < 3; ++c) {
+        rho_max = std::max(rho_max, e.rho[c]);
+        reflected_max = std::max(reflected_max, e.rho[c] * e.irradiance[c]);
+      }
+      if (mean(e.emission) > 0) continue;
+      weighted += mean(e.b) * e.area;
+      area += e.area;
+    }
+    if (rho_max >= 1 || area == 0) return;
+    double bound = reflected_max * rho_max / (1 - rho_max), adaptation = weighted / area;
+    if (!(bound < m_o.eps * adaptation)) return;
+    m_bounce = false;
+    std::ostringstream os;
+    os << "interreflection is at most " << bound << " (rho_max " << rho_max << "), below eps " << m_o.eps
+       << " of the mean surface radiosity " << adaptation << ": no bounce can be seen, one gather of direct light";
+    m_stats.bounce_reason = os.str();
+  }
+
   SolutionMesh mesh() const;
   void energy(Hsa91Result& out) const;
 
@@ -495,7 +521,8 @@ Hsa91Result Solver::run() {
          << (refined ? ", " + std::to_string(refined) + " links refined" : std::string());
       m_progress(os.str());
     }
-    if (!m_bounce && it >= 1) break;
+    if (it == 1 && m_bounce) skip_invisible_bounces();
+    if (!m_bounce) break;
     if (refined == 0 && change < m_o.tolerance) break;
   }
 

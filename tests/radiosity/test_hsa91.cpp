@@ -165,3 +165,25 @@ TEST_CASE("absurd options are refused", "[radiosity][hsa91]") {
   CHECK_THROWS_AS(solve_hsa91(s, with([](Hsa91Options& o) { o.rays_per_link = 0; })), std::invalid_argument);
   CHECK_THROWS_AS(solve_hsa91(s, with([](Hsa91Options& o) { o.max_iterations = 0; })), std::invalid_argument);
 }
+
+TEST_CASE("bounces that cannot be seen are skipped, with the reason", "[radiosity][hsa91][effects]") {
+  // The Cornell geometry with walls of Kd 1e-4: interreflection is bounded (ρ_max/(1-ρ_max) times the
+  // brightest reflected radiosity, about 22 times the mean here) far below 2% of what the lit
+  // surfaces show. With the real materials it is not.
+  auto solve_with = [](const std::string& mtl_text) {
+    MtlResolver mtl = [mtl_text](const std::string&) -> std::optional<std::string> { return mtl_text; };
+    LoadResult lr = load_obj_text(std::string(cornell_box_obj_text()), "dark.obj", mtl);
+    REQUIRE(lr.scene);
+    Hsa91Options o;
+    o.min_area = 3e-3;
+    return solve_hsa91(*lr.scene, o);
+  };
+  Hsa91Result dark = solve_with("newmtl white\nKd 0.0001 0.0001 0.0001\nnewmtl red\nKd 0.0001 0 0\nnewmtl green\nKd 0 0.0001 0\n"
+                                "newmtl light\nKd 0.0001 0.0001 0.0001\nKe 17 12 4\n");
+  CHECK_FALSE(dark.stats.bounces_simulated);
+  CHECK(dark.stats.iterations == 1);
+  CHECK(dark.stats.bounce_reason.find("no bounce can be seen") != std::string::npos);
+  Hsa91Result real = solve_with(std::string(cornell_box_mtl_text()));
+  CHECK(real.stats.bounces_simulated);
+  CHECK(real.stats.iterations > 1);
+}
