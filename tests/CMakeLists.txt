@@ -18,6 +18,7 @@ add_executable(penumbra_tests
   cli/test_solve.cpp
   radiosity/test_hsa91.cpp
   regression/test_degenerate_scenes.cpp
+  regression/test_closure.cpp
   formfactor/test_contour.cpp
   formfactor/test_precision.cpp
   formfactor/test_ray_caster.cpp
