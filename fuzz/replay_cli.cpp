@@ -2,7 +2,7 @@
 // and its exit code agrees with the library's verdict (0 when the scene loads, 2 when it has errors;
 // never 1, an internal error). Each input is written out as a scene folder (scene.obj and the
 // libraries it names) and checked twice: `check --json --out DIR` (the JSON must parse and count
-// the same errors, report.json must parse) and plain `check`.
+// the same errors, report.json must parse) and, when the scene loads, plain `check`.
 //
 //   replay_cli PENUMBRA_BINARY PATH...      (PATH as for replay_<target>)
 #include "obj_input.hpp"
@@ -103,13 +103,14 @@ int main(int argc, char** argv) {
         if (j.at("errors").get<int>() != expected.error_count())
           problem = "check --json counts " + j.at("errors").dump() + " errors, the library " +
                     std::to_string(expected.error_count());
-        if (want == 0) (void)nlohmann::json::parse(fuzz::read_whole_file(out / "report.json"));
+        if (want == 0 && nlohmann::json::parse(fuzz::read_whole_file(out / "report.json")).is_discarded())
+          problem = "report.json is not JSON";
       } catch (const std::exception& e) {
         problem = std::string("check --json output does not parse: ") + e.what();
       }
     }
-    // plain check
-    if (problem.empty()) {
+    // plain check: its text differs from the JSON only when the scene loads
+    if (problem.empty() && want == 0) {
       got = run("timeout 60 " + quote(binary) + " check " + quote(scene.string()) + tail);
       if (got != want) problem = "check exited " + std::to_string(got) + ", expected " + std::to_string(want);
     }

@@ -7,6 +7,8 @@ add_executable(penumbra_tests
   main.cpp
   exact/test_rational.cpp
   exact/test_predicates.cpp
+  exact/test_plucker.cpp
+  exact/test_lines_through_four.cpp
   scene/test_loader.cpp
   scene/test_bad_input.cpp
   scene/test_contacts.cpp

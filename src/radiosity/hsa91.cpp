@@ -174,8 +174,12 @@ private:
                  p0[2] + a * (p1[2] - p0[2]) + b * (p2[2] - p0[2])};
     };
     int clear = 0;
-    for (int k = 0; k < m_o.rays_per_link; ++k)
-      clear += !m_rays.occluded(sample(r), sample(s), r.polygon, s.polygon);
+    for (int k = 0; k < m_o.rays_per_link; ++k) {
+      // Sequenced: as two arguments of one call their order would be the compiler's (GCC and clang differ)
+      Vec on_s = sample(s);
+      Vec on_r = sample(r);
+      clear += !m_rays.occluded(on_r, on_s, r.polygon, s.polygon);
+    }
     m_stats.rays += static_cast<std::uint64_t>(m_o.rays_per_link);
     return static_cast<double>(clear) / m_o.rays_per_link;
   }

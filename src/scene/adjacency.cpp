@@ -62,7 +62,8 @@ Adjacency Adjacency::build(const Scene& scene) {
         detached.push_back(pi);
         vs.clear();
         for (int v : poly.vertices) {
-          Mesh::VertexHandle h = mesh.add_vertex(mesh.point(vertex(v)));
+          Mesh::Point copy = mesh.point(vertex(v)); // a copy: add_vertex may reallocate what point() refers to
+          Mesh::VertexHandle h = mesh.add_vertex(copy);
           mesh.property(scene_vertex, h) = v;
           vs.push_back(h);
         }
