@@ -44,9 +44,13 @@ penumbra_module(render
   SOURCES render/camera.cpp render/renderer.cpp
   DEPS penumbra_radiosity penumbra_io embree)
 
+penumbra_module(mesh
+  SOURCES mesh/hierarchical_triangulation.cpp mesh/push_pull.cpp
+  DEPS penumbra_exact penumbra_scene CGAL::CGAL)
+
 # The library as a whole: what the CLI, tests and fuzzers link.
 add_library(penumbra INTERFACE)
-target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render)
+target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render)
 
 add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_solve.cpp cli/not_built.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -25,7 +25,9 @@ add_executable(penumbra_tests
   formfactor/test_precision.cpp
   formfactor/test_ray_caster.cpp
   render/test_tone_map.cpp
-  render/test_render.cpp)
+  render/test_render.cpp
+  mesh/test_hierarchical_triangulation.cpp
+  mesh/test_push_pull.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader OpenMeshCore penumbra_warnings)
 target_include_directories(penumbra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
