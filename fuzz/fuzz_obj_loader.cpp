@@ -11,12 +11,16 @@
 //     polygons listing it, neighbours symmetric; contacts sorted, of distinct pairs not sharing a
 //     vertex of one object, with a witness that lies exactly on both planes (and, for transversal
 //     contacts, in both closed polygons); one touching degeneracy per non-crossing contact, one
-//     warning per crossing and non-manifold edge.
+//     warning per crossing and non-manifold edge;
+//   - the report `penumbra check --out` writes is valid JSON whatever bytes the scene holds.
 #include "fuzz_support.hpp"
 #include "obj_input.hpp"
 
 #include "penumbra/exact/polygon_2.hpp"
+#include "penumbra/io/report.hpp"
 #include "penumbra/scene/check.hpp"
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -169,6 +173,27 @@ void check_contacts(const Scene& s, const SceneCheck& c) {
   FUZZ_CHECK_EQ(c.error_count(), 0);
 }
 
+/// The report.json of `penumbra check --out`, as src/cli/check.cpp fills it.
+void check_report(const std::vector<Diagnostic>& diags, const std::optional<Scene>& scene, const SceneCheck* c) {
+  Report r;
+  r.scene = obj_name;
+  r.method = "check";
+  r.add_timing("load", 0.5);
+  if (scene) {
+    r.add_count("polygons", scene->polygons.size());
+    r.add_count("vertices", scene->vertices.size());
+  }
+  if (c) {
+    r.add_count("contacts", c->contacts.size());
+    r.degeneracies = c->degeneracies;
+  }
+  for (const Diagnostic& d : diags) r.warnings.push_back(format(d));
+  std::string text = to_json(r);
+  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  FUZZ_CHECK_MSG(!j.is_discarded(), text);
+  FUZZ_CHECK_EQ(j["warnings"].size(), r.warnings.size());
+}
+
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -179,7 +204,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     LoadResult r = load_obj_text(in.obj, obj_name, resolver);
     FUZZ_CHECK_EQ(r.scene.has_value(), r.error_count() == 0);
     check_diagnostics(r.diagnostics, in);
-    if (!r.scene) return 0;
+    if (!r.scene) {
+      check_report(r.diagnostics, r.scene, nullptr);
+      return 0;
+    }
     check_scene_model(*r.scene, r);
 
     std::size_t loaded = r.diagnostics.size();
@@ -191,6 +219,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::size_t crossings = static_cast<std::size_t>(std::count_if(
         c.contacts.begin(), c.contacts.end(), [](const Contact& k) { return k.kind == ContactKind::crossing; }));
     FUZZ_CHECK_EQ(c.diagnostics.size(), loaded + c.adjacency->non_manifold_edges().size() + crossings);
+    check_report(c.diagnostics, c.scene, &c);
   } catch (const std::exception& e) {
     fuzz::fail(__FILE__, __LINE__, "no exception escapes loading and checking", e.what());
   }

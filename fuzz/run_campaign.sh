@@ -10,8 +10,9 @@
 #   corpus/       the grown corpus
 #   artifacts/    crash-*, timeout-*, leak-*, oom-*: reproducers (replay one: build-fuzz/fuzz/fuzz_TARGET FILE)
 #   campaign.log  libFuzzer's output, ending with its final statistics
-# --merge adds to fuzz/corpus/TARGET/ the inputs of fuzz-out/TARGET/corpus that cover code the committed
-# corpus and the seed folders do not (libFuzzer -merge=1), so the replay test keeps what was found.
+# --merge adds to fuzz/corpus/TARGET/ the inputs of fuzz-out/TARGET/corpus that cover code edges the
+# committed corpus and the seed folders do not (libFuzzer -merge=1), so the replay test keeps what
+# was found; commit them (keep each corpus under ~200 files and 1 MB).
 # Environment: PENUMBRA_FUZZ_BUILD (default build-fuzz), PENUMBRA_FUZZ_JOBS (build jobs, default 2).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -49,14 +50,15 @@ if [ "${1:-}" = "--merge" ]; then
   mkdir -p "fuzz/corpus/$target"
   cp -r "fuzz/corpus/$target/." "$out/seeds/." "$scratch/"
   ls "$scratch" | sort >"$scratch.before"
-  nice -n 10 "$build/fuzz/fuzz_$target" -merge=1 "$scratch" "$out/corpus" >"$out/merge.log" 2>&1
+  # Edge coverage only (-use_counters=0): hit counts would keep many near-duplicates
+  nice -n 10 "$build/fuzz/fuzz_$target" -merge=1 -use_counters=0 "$scratch" "$out/corpus" >"$out/merge.log" 2>&1
   added=0
   while read -r f; do
     cp "$scratch/$f" "fuzz/corpus/$target/$f"
     added=$((added + 1))
   done < <(ls "$scratch" | sort | comm -13 "$scratch.before" -)
   rm -f "$scratch.before"
-  echo "merge: added $added inputs to fuzz/corpus/$target ($(ls "fuzz/corpus/$target" | wc -l) files, $(du -sh "fuzz/corpus/$target" | cut -f1))"
+  echo "merge: added $added inputs to fuzz/corpus/$target ($(ls "fuzz/corpus/$target" | wc -l) files, $(du -sb "fuzz/corpus/$target" | cut -f1) bytes)"
   exit 0
 fi
 

@@ -138,7 +138,8 @@ int run_check(const CheckOptions& o) {
   SceneCheck c = check_scene_file(o.scene);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  if (o.json) std::cout << to_json(c).dump(2) << '\n';
+  // Names come from the scene's bytes: invalid UTF-8 is replaced (U+FFFD) rather than thrown on
+  if (o.json) std::cout << to_json(c).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   else if (!o.quiet) print_text(c, o.scene, std::cout);
   // Errors go to stderr whatever the format, so scripts see them
   for (const Diagnostic& d : c.diagnostics)

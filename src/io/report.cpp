@@ -61,7 +61,8 @@ std::string to_json(const Report& r) {
     j["energy"] = nullptr;
   }
   j["warnings"] = r.warnings;
-  return j.dump(2) + "\n";
+  // Scene paths and warnings carry the scene's bytes: invalid UTF-8 is replaced (U+FFFD), not thrown on
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 void write_report(const Report& r, const std::filesystem::path& path) {
