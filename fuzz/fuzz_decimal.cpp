@@ -55,7 +55,8 @@ void check_value(const Rational& q) {
     FUZZ_CHECK_MSG(text.find_first_not_of("-.0123456789") == std::string::npos, "to_string gave '" + text + "'");
     DecimalParse back = parse_decimal(text);
     FUZZ_CHECK_EQ(back.status, DecimalStatus::ok);
-    FUZZ_CHECK_MSG(back.value == q, "to_string(" + q.get_str() + ") = '" + text + "' parses to " + back.value.get_str());
+    FUZZ_CHECK_MSG(back.value == q,
+                   "to_string(" + q.get_str() + ") = '" + text + "' parses to " + back.value.get_str());
     FUZZ_CHECK_EQ(to_string(back.value), text);
   }
 
@@ -85,7 +86,9 @@ void check_text(std::string_view text) {
     check_value(p.value);
     break;
   }
-  case DecimalStatus::syntax: FUZZ_CHECK(!p.message.empty()); break;
+  case DecimalStatus::syntax:
+    FUZZ_CHECK(!p.message.empty());
+    break;
   case DecimalStatus::not_a_number: {
     // "nan" or "nan(...", after an optional sign, in any case
     std::string_view body = !text.empty() && (text[0] == '+' || text[0] == '-') ? text.substr(1) : text;
@@ -102,8 +105,10 @@ void check_text(std::string_view text) {
     // Refused to bound work: strtod must see a number beyond any double (or zero)
     std::string s(text);
     double d = strtod_all(s);
-    if (p.status == DecimalStatus::too_large) FUZZ_CHECK(std::isinf(d));
-    else FUZZ_CHECK(d == 0);
+    if (p.status == DecimalStatus::too_large)
+      FUZZ_CHECK(std::isinf(d));
+    else
+      FUZZ_CHECK(d == 0);
     break;
   }
   }
@@ -133,8 +138,10 @@ Rational rational_from(fuzz::Bytes& in) {
     unsigned e = in.u8();
     mpz_class p10;
     mpz_ui_pow_ui(p10.get_mpz_t(), 10, e * 2);
-    if (e & 1) q /= Rational(p10);
-    else q *= Rational(p10);
+    if (e & 1)
+      q /= Rational(p10);
+    else
+      q *= Rational(p10);
   }
   return q;
 }
@@ -144,7 +151,9 @@ Rational rational_from(fuzz::Bytes& in) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fuzz::Bytes in(data, size);
   std::uint8_t mode = in.u8();
-  if (mode % 2 == 0) check_text(in.rest());
-  else check_value(rational_from(in));
+  if (mode % 2 == 0)
+    check_text(in.rest());
+  else
+    check_value(rational_from(in));
   return 0;
 }

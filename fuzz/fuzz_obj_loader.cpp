@@ -157,8 +157,12 @@ void check_contacts(const Scene& s, const SceneCheck& c) {
     case ContactKind::segment:
       FUZZ_CHECK_MSG(k.locus.size() == 2 && !(k.locus[0] == k.locus[1]), what);
       break;
-    case ContactKind::point: FUZZ_CHECK_MSG(k.locus.size() <= 1 && (k.coplanar || k.locus.size() == 1), what); break;
-    case ContactKind::crossing: FUZZ_CHECK_MSG(!k.coplanar && !k.locus.empty(), what); break;
+    case ContactKind::point:
+      FUZZ_CHECK_MSG(k.locus.size() <= 1 && (k.coplanar || k.locus.size() == 1), what);
+      break;
+    case ContactKind::crossing:
+      FUZZ_CHECK_MSG(!k.coplanar && !k.locus.empty(), what);
+      break;
     }
     if (k.kind != ContactKind::overlap) FUZZ_CHECK_MSG(k.overlap_area == 0, what);
     for (const Point_3& x : k.locus) {

@@ -10,7 +10,11 @@
 //   - bounded_side: agrees with a ray-crossing count on exact rationals, for the polygon, its
 //     reverse and its rotations, and for its own vertices and edge midpoints (on the boundary);
 //   - intersection_area: symmetric, at most either area, the polygon's own area with itself, and
-//     positive when a vertex of one lies strictly inside the other.
+//     positive when a vertex of one lies strictly inside the other;
+//   - difference (a minus the union of one or two cutters, as the view module uses it): outer
+//     loops counter-clockwise and holes clockwise; with one cutter its area is area(a) minus
+//     intersection_area; with two it lies between the inclusion-exclusion bounds; positive when a
+//     vertex of a lies strictly outside every cutter.
 #include "fuzz_support.hpp"
 
 #include "penumbra/exact/polygon_2.hpp"
@@ -32,8 +36,8 @@ Sign negate(Sign s) { return static_cast<Sign>(-static_cast<int>(s)); }
 /// How coordinates are read: small lattices make degeneracies common; decimals and powers of ten
 /// reach the 1e-6 and 1e6 scales of real scenes.
 struct Coding {
-  int kind = 0;      ///< 0: [-3, 3]; 1: [-8, 7]; 2: [-32, 31] / 10^(0..3); 3: [-8, 7] * 10^scale
-  int scale = 0;     ///< for kind 3: a power of ten in [-8, 7], the same for every coordinate
+  int kind = 0;  ///< 0: [-3, 3]; 1: [-8, 7]; 2: [-32, 31] / 10^(0..3); 3: [-8, 7] * 10^scale
+  int scale = 0; ///< for kind 3: a power of ten in [-8, 7], the same for every coordinate
 };
 
 Rational power_of_ten(int e) {
@@ -45,10 +49,14 @@ Rational power_of_ten(int e) {
 Rational coordinate(Bytes& in, const Coding& c) {
   std::uint8_t b = in.u8();
   switch (c.kind) {
-  case 0: return Rational(b % 7 - 3);
-  case 1: return Rational((b & 15) - 8);
-  case 2: return Rational((b & 63) - 32) * power_of_ten(-(b >> 6));
-  default: return Rational((b & 15) - 8) * power_of_ten(c.scale);
+  case 0:
+    return Rational(b % 7 - 3);
+  case 1:
+    return Rational((b & 15) - 8);
+  case 2:
+    return Rational((b & 63) - 32) * power_of_ten(-(b >> 6));
+  default:
+    return Rational((b & 15) - 8) * power_of_ten(c.scale);
   }
 }
 
@@ -110,8 +118,7 @@ bool on_closed_segment(const Point_2& a, const Point_2& b, const Point_2& p) {
 bool closed_segments_meet(const Point_2& a, const Point_2& b, const Point_2& c, const Point_2& d) {
   Sign o1 = orientation_ref(a, b, c), o2 = orientation_ref(a, b, d);
   Sign o3 = orientation_ref(c, d, a), o4 = orientation_ref(c, d, b);
-  if (o1 != o2 && o3 != o4 && o1 != Sign::zero && o2 != Sign::zero && o3 != Sign::zero && o4 != Sign::zero)
-    return true;
+  if (o1 != o2 && o3 != o4 && o1 != Sign::zero && o2 != Sign::zero && o3 != Sign::zero && o4 != Sign::zero) return true;
   return on_closed_segment(a, b, c) || on_closed_segment(a, b, d) || on_closed_segment(c, d, a) ||
          on_closed_segment(c, d, b);
 }
@@ -129,9 +136,9 @@ bool is_simple_ref(const std::vector<Point_2>& v) {
       const Point_2 &a = v[i], &b = v[(i + 1) % n], &c = v[j], &d = v[(j + 1) % n];
       bool next = j == i + 1, wrap = i == 0 && j == n - 1;
       if (next || wrap) {
-        const Point_2& s = next ? b : a;    // the shared vertex
-        const Point_2& u = next ? a : b;    // the far end of edge i
-        const Point_2& w = next ? d : c;    // the far end of edge j
+        const Point_2& s = next ? b : a; // the shared vertex
+        const Point_2& u = next ? a : b; // the far end of edge i
+        const Point_2& w = next ? d : c; // the far end of edge j
         if (orientation_ref(s, u, w) == Sign::zero && (u.x - s.x) * (w.x - s.x) + (u.y - s.y) * (w.y - s.y) > 0)
           return false;
       } else if (closed_segments_meet(a, b, c, d)) {
@@ -219,7 +226,7 @@ void check_orientation_3(const Point_3& a, const Point_3& b, const Point_3& c, c
   if (!(a == b)) {
     // locate_on_segment against the parameter s1 (exact by construction) and against the
     // dominant coordinate
-    OnSegment expect = sgn(s1) < 0   ? OnSegment::before
+    OnSegment expect = sgn(s1) < 0    ? OnSegment::before
                        : sgn(s1) == 0 ? OnSegment::at_start
                        : s1 < 1       ? OnSegment::inside
                        : s1 == 1      ? OnSegment::at_end
@@ -231,7 +238,7 @@ void check_orientation_3(const Point_3& a, const Point_3& b, const Point_3& c, c
       const Rational& den = axis == 0 ? dv.x : (axis == 1 ? dv.y : dv.z);
       const Rational& num = axis == 0 ? c.x - a.x : (axis == 1 ? c.y - a.y : c.z - a.z);
       Rational u = num / den;
-      OnSegment e2 = sgn(u) < 0 ? OnSegment::before
+      OnSegment e2 = sgn(u) < 0    ? OnSegment::before
                      : sgn(u) == 0 ? OnSegment::at_start
                      : u < 1       ? OnSegment::inside
                      : u == 1      ? OnSegment::at_end
@@ -294,6 +301,44 @@ std::vector<Point_2> polygon(Bytes& in, const Coding& c) {
 
 } // namespace
 
+Rational area_of(const std::vector<PolygonWithHoles_2>& pieces) {
+  Rational total = 0;
+  for (const PolygonWithHoles_2& piece : pieces) {
+    Rational outer = signed_area_2x(piece.outer);
+    FUZZ_CHECK_MSG(sgn(outer) > 0, "an outer boundary is not counter-clockwise");
+    total += outer;
+    for (const std::vector<Point_2>& hole : piece.holes) {
+      Rational h = signed_area_2x(hole);
+      FUZZ_CHECK_MSG(sgn(h) < 0, "a hole is not clockwise");
+      total += h;
+    }
+  }
+  return total / 2;
+}
+
+void check_difference(const std::vector<Point_2>& a, const std::vector<std::vector<Point_2>>& cutters) {
+  if (!is_simple_ref(a)) return;
+  for (const auto& c : cutters)
+    if (!is_simple_ref(c)) return;
+  Rational area_a = abs(signed_area_2x(a)) / 2;
+  Rational left = area_of(difference(a, cutters));
+  FUZZ_CHECK(sgn(left) >= 0 && left <= area_a);
+  std::vector<Rational> cut;
+  for (const auto& c : cutters) cut.push_back(intersection_area(a, c));
+  if (cutters.empty()) FUZZ_CHECK_EQ(left, area_a);
+  if (cutters.size() == 1) FUZZ_CHECK_EQ(left, area_a - cut[0]);
+  if (cutters.size() == 2) {
+    FUZZ_CHECK(left <= area_a - std::max(cut[0], cut[1]));
+    FUZZ_CHECK(left >= area_a - cut[0] - cut[1]);
+  }
+  bool witness = false;
+  for (const Point_2& v : a)
+    witness = witness || std::all_of(cutters.begin(), cutters.end(), [&](const std::vector<Point_2>& c) {
+                return bounded_side_ref(c, v) == BoundedSide::outside;
+              });
+  if (witness) FUZZ_CHECK(sgn(left) > 0);
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
   std::uint8_t mode = in.u8();
@@ -314,5 +359,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (in.empty()) return 0;
   std::vector<Point_2> pb = polygon(in, c);
   check_intersection(pa, pb, p);
+  if (in.empty()) {
+    check_difference(pa, {pb});
+    return 0;
+  }
+  check_difference(pa, {pb, polygon(in, c)});
   return 0;
 }

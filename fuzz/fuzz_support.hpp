@@ -27,8 +27,10 @@ template <class T>
 std::string describe(const T& x) {
   std::ostringstream os;
   os.precision(17);
-  if constexpr (std::is_enum_v<T>) os << static_cast<long long>(x);
-  else os << x;
+  if constexpr (std::is_enum_v<T>)
+    os << static_cast<long long>(x);
+  else
+    os << x;
   return os.str();
 }
 
@@ -59,22 +61,22 @@ private:
 /// replay driver calls it when defined. libFuzzer itself reads files as they are.
 std::string penumbra_fuzz_input_from_file(const std::filesystem::path& path, const std::string& bytes);
 
-#define FUZZ_CHECK(cond)                                                                                           \
-  do {                                                                                                             \
-    if (!(cond)) ::penumbra::fuzz::fail(__FILE__, __LINE__, #cond, "");                                           \
+#define FUZZ_CHECK(cond)                                                                                               \
+  do {                                                                                                                 \
+    if (!(cond)) ::penumbra::fuzz::fail(__FILE__, __LINE__, #cond, "");                                                \
   } while (0)
 
-#define FUZZ_CHECK_MSG(cond, detail)                                                                               \
-  do {                                                                                                             \
-    if (!(cond)) ::penumbra::fuzz::fail(__FILE__, __LINE__, #cond, (detail));                                     \
+#define FUZZ_CHECK_MSG(cond, detail)                                                                                   \
+  do {                                                                                                                 \
+    if (!(cond)) ::penumbra::fuzz::fail(__FILE__, __LINE__, #cond, (detail));                                          \
   } while (0)
 
-#define FUZZ_CHECK_EQ(a, b)                                                                                        \
-  do {                                                                                                             \
-    const auto& fuzz_a_ = (a);                                                                                     \
-    const auto& fuzz_b_ = (b);                                                                                     \
-    if (!(fuzz_a_ == fuzz_b_))                                                                                     \
-      ::penumbra::fuzz::fail(__FILE__, __LINE__, #a " == " #b,                                                     \
-                             "  " #a " = " + ::penumbra::fuzz::describe(fuzz_a_) + "\n  " #b " = " +              \
-                                 ::penumbra::fuzz::describe(fuzz_b_));                                             \
+#define FUZZ_CHECK_EQ(a, b)                                                                                            \
+  do {                                                                                                                 \
+    const auto& fuzz_a_ = (a);                                                                                         \
+    const auto& fuzz_b_ = (b);                                                                                         \
+    if (!(fuzz_a_ == fuzz_b_))                                                                                         \
+      ::penumbra::fuzz::fail(__FILE__, __LINE__, #a " == " #b,                                                         \
+                             "  " #a " = " + ::penumbra::fuzz::describe(fuzz_a_) + "\n  " #b " = " +                   \
+                                 ::penumbra::fuzz::describe(fuzz_b_));                                                 \
   } while (0)

@@ -51,7 +51,8 @@ inline ObjInput split_obj_input(std::string_view text) {
   while (pos != std::string_view::npos) {
     std::size_t head = pos + mtl_marker.size();
     std::size_t head_end = text.find('\n', head);
-    std::string_view name = trim_blanks(text.substr(head, head_end == std::string_view::npos ? text.npos : head_end - head));
+    std::string_view name =
+        trim_blanks(text.substr(head, head_end == std::string_view::npos ? text.npos : head_end - head));
     std::size_t body = head_end == std::string_view::npos ? text.size() : head_end + 1;
     std::size_t next = head_end == std::string_view::npos ? text.npos : text.find(mtl_marker, head_end);
     std::string_view content = text.substr(body, next == text.npos ? text.npos : next - body);

@@ -29,8 +29,8 @@ std::string quote(const std::string& s) {
 
 /// A library name the replay can write as a file beside scene.obj.
 bool writable_name(const std::string& name) {
-  return !name.empty() && name.size() < 200 && name != "." && name != ".." && name != "scene.obj" &&
-         name != "out" && name != "stdout" && name != "stderr" && name.find('/') == std::string::npos &&
+  return !name.empty() && name.size() < 200 && name != "." && name != ".." && name != "scene.obj" && name != "out" &&
+         name != "stdout" && name != "stderr" && name.find('/') == std::string::npos &&
          name.find('\0') == std::string::npos;
 }
 
@@ -81,12 +81,13 @@ int main(int argc, char** argv) {
     fs::create_directories(base);
     fs::path scene = base / "scene.obj";
     std::ofstream(scene, std::ios::binary) << in.obj;
-    LoadResult expected = load_obj_text(in.obj, scene.string(), [&](const std::string& name) -> std::optional<std::string> {
-      if (!writable_name(name)) return std::nullopt;
-      std::optional<std::string> text = in.mtl(name);
-      if (text) std::ofstream(base / name, std::ios::binary) << *text;
-      return text;
-    });
+    LoadResult expected =
+        load_obj_text(in.obj, scene.string(), [&](const std::string& name) -> std::optional<std::string> {
+          if (!writable_name(name)) return std::nullopt;
+          std::optional<std::string> text = in.mtl(name);
+          if (text) std::ofstream(base / name, std::ios::binary) << *text;
+          return text;
+        });
     int want = expected.error_count() > 0 ? 2 : 0;
 
     // check --json --out: exit code, JSON, report

@@ -15,8 +15,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -49,10 +49,14 @@ int main(int argc, char** argv) {
   std::vector<fs::path> roots;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
-    if (a == "--max-input-seconds" && i + 1 < argc) max_input_seconds = std::atof(argv[++i]);
-    else if (a == "--export" && i + 1 < argc) export_dir = argv[++i];
-    else if (a.starts_with("--")) return usage();
-    else roots.emplace_back(a);
+    if (a == "--max-input-seconds" && i + 1 < argc)
+      max_input_seconds = std::atof(argv[++i]);
+    else if (a == "--export" && i + 1 < argc)
+      export_dir = argv[++i];
+    else if (a.starts_with("--"))
+      return usage();
+    else
+      roots.emplace_back(a);
   }
   if (roots.empty()) return usage();
 
