@@ -49,6 +49,8 @@ endfunction()
 penumbra_fuzz_target(obj_loader CORPORA tests/data/bad scenes degenerate_scenes)
 penumbra_fuzz_target(decimal)
 penumbra_fuzz_target(predicates)
+penumbra_fuzz_target(cdt DEPS penumbra_mesh)
+penumbra_fuzz_target(view)
 
 # `penumbra check` itself on every loader input: no crash, no hang, the library's exit code
 add_executable(replay_cli replay_cli.cpp)

@@ -24,9 +24,13 @@ penumbra_module(scene
   DEPS penumbra_exact OpenMeshCore CGAL::CGAL)
 
 penumbra_module(io
-  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp io/points_csv.cpp io/svg_plot.cpp
-  DEPS penumbra_exact nlohmann_json::nlohmann_json PNG::PNG)
+  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp io/points_csv.cpp io/svg_plot.cpp io/mesh_export.cpp
+  DEPS penumbra_exact penumbra_mesh nlohmann_json::nlohmann_json PNG::PNG)
 
+penumbra_module(skeleton
+  SOURCES skeleton/skeleton_scene.cpp skeleton/tangency.cpp skeleton/line_trace.cpp skeleton/node.cpp
+          skeleton/node_finder.cpp
+  DEPS penumbra_exact penumbra_scene)
 penumbra_module(view
   SOURCES view/box_tree.cpp view/visible_region.cpp
   DEPS penumbra_exact penumbra_scene)
@@ -50,9 +54,10 @@ penumbra_module(mesh
 
 # The library as a whole: what the CLI, tests and fuzzers link.
 add_library(penumbra INTERFACE)
-target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render)
+target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
+  penumbra_skeleton)
 
-add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_solve.cpp cli/not_built.cpp)
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/skeleton.cpp cli/not_built.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

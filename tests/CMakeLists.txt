@@ -9,6 +9,7 @@ add_executable(penumbra_tests
   exact/test_predicates.cpp
   exact/test_plucker.cpp
   exact/test_lines_through_four.cpp
+  skeleton/test_nodes.cpp
   scene/test_loader.cpp
   scene/test_bad_input.cpp
   scene/test_contacts.cpp
@@ -21,13 +22,15 @@ add_executable(penumbra_tests
   radiosity/test_hsa91.cpp
   regression/test_degenerate_scenes.cpp
   regression/test_closure.cpp
+  regression/test_generated_degeneracies.cpp
   formfactor/test_contour.cpp
   formfactor/test_precision.cpp
   formfactor/test_ray_caster.cpp
   render/test_tone_map.cpp
   render/test_render.cpp
   mesh/test_hierarchical_triangulation.cpp
-  mesh/test_push_pull.cpp)
+  mesh/test_push_pull.cpp
+  mesh/test_mesh_export.cpp)
 target_link_libraries(penumbra_tests PRIVATE penumbra Catch2::Catch2 rapidcheck nlohmann_json::nlohmann_json
   tinyobjloader::tinyobjloader OpenMeshCore penumbra_warnings)
 target_include_directories(penumbra_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -9,10 +9,10 @@
 namespace penumbra::cli {
 
 void register_bench(CLI::App& app, Outcome& outcome) {
-  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, solve (built); predicates, skeleton (not built yet)");
+  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, solve, mesh (built); predicates, skeleton (not built yet)");
   static BenchOptions options;
   auto* opts = &options;
-  cmd->add_option("NAME", opts->name, "Benchmark name: ff or solve")->required();
+  cmd->add_option("NAME", opts->name, "Benchmark name: ff, solve or mesh")->required();
   cmd->add_flag("--json", opts->json, "Print the results as JSON instead of a table");
   cmd->add_option("--out", opts->out, "Folder for the CSV files and plots")->capture_default_str();
   cmd->add_option("--points", opts->points, "Receiver points")->check(CLI::Range(1, 1000000))->capture_default_str();
@@ -25,10 +25,13 @@ void register_bench(CLI::App& app, Outcome& outcome) {
     } else if (opts->name == "solve") {
       std::filesystem::create_directories(opts->out);
       outcome.code = bench_solve(*opts);
+    } else if (opts->name == "mesh") {
+      std::filesystem::create_directories(opts->out);
+      outcome.code = bench_mesh(*opts);
     } else if (opts->name == "predicates" || opts->name == "skeleton") {
       outcome.code = not_built(("bench " + opts->name).c_str(), "its module has not landed yet");
     } else {
-      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, solve; later predicates, skeleton)\n";
+      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, solve, mesh; later predicates, skeleton)\n";
       outcome.code = bad_input;
     }
   });

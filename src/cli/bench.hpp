@@ -23,4 +23,8 @@ int bench_ff(const BenchOptions& options);
 /// time, links, elements, rays, peak memory. Returns an exit code.
 int bench_solve(const BenchOptions& options);
 
+/// Insertion throughput (points/s, segments/s) and memory per leaf triangle of the hierarchical
+/// triangulation (paper sec. 3.1). Returns an exit code.
+int bench_mesh(const BenchOptions& options);
+
 } // namespace penumbra::cli

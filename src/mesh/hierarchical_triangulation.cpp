@@ -6,6 +6,7 @@
 
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
 #include <algorithm>
@@ -28,8 +29,12 @@ static_assert(std::is_same_v<FT::ET, Rational>, "Epeck's exact number type is ex
 struct VInfo {
   std::int64_t id = -1; ///< the hierarchy's VertexId, -1 until resolved
 };
+struct FInfo {
+  std::int64_t child = -1; ///< the node of this face, -1 for a face outside the polygon
+};
 using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<K>;
+using Fbb = CGAL::Triangulation_face_base_with_info_2<FInfo, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, Fbb>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Exact_intersections_tag: crossing constraints meet at an exactly constructed vertex.
 using CDT = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_intersections_tag>;
@@ -136,11 +141,13 @@ struct HierarchicalTriangulation::Impl {
     std::optional<NodeId> parent;
     int level = -1;
     std::array<VertexId, 3> corners{};
+    std::array<HEdgeId, 3> edges{}; ///< edge k runs from corner k to corner k + 1
     bool alive = true;
-    std::vector<NodeId> children;
-    std::unique_ptr<CDT> cdt; ///< set once the node is subdivided
+    std::vector<NodeId> children; ///< by increasing id
+    std::size_t subdivided = 0;   ///< children that are not leaves
+    std::unique_ptr<CDT> cdt;     ///< set once the node is subdivided
   };
-  /// What to insert in one node's CDT.
+  /// What to insert in one node.
   struct Work {
     std::vector<Point_2> points;
     std::vector<std::pair<Point_2, Point_2>> segments;
@@ -150,9 +157,20 @@ struct HierarchicalTriangulation::Impl {
   std::map<Point_2, VertexId, LessXY> index;
   std::vector<VertexId> polygon;
   std::vector<Point_2> polygon_points;
+  std::vector<HEdgeId> polygon_edges; ///< the root's edges: polygon[i] to polygon[i + 1]
   Rational area;
   std::vector<MeshConstraint> constraints;
   std::vector<Node> nodes; // nodes[0] is the root
+  std::vector<HEdge> hedges;
+  std::map<std::pair<VertexId, VertexId>, HEdgeId> hedge_index;
+  /// unsplit_top: may be recycled once unused; kept: split or a sub-HEdge (records a split point);
+  /// free: recycled, awaiting reuse.
+  enum class HEdgeState : std::uint8_t { unsplit_top, kept, free };
+  std::vector<HEdgeState> hedge_state;
+  std::vector<HEdgeId> free_hedges;
+  std::vector<HEdgeId> newly_split; ///< HEdges split since the last anchoring round
+  std::vector<std::uint64_t> mark;  ///< per node: the apply() that last saw it as a face
+  std::uint64_t epoch = 0;
 
   const Point_2& pos(VertexId v) const { return vertices[v].position; }
   std::array<Point_2, 3> triangle(NodeId n) const {
@@ -175,11 +193,10 @@ struct HierarchicalTriangulation::Impl {
     return in_closed_triangle(triangle(n), p);
   }
 
-  bool all_children_leaves(NodeId n) const {
-    return std::all_of(nodes[n].children.begin(), nodes[n].children.end(), [&](NodeId c) { return is_leaf(c); });
-  }
+  bool all_children_leaves(NodeId n) const { return nodes[n].subdivided == 0; }
 
-  /// Placement rule: refine the leaf's level if its parent has only leaf children, else subdivide.
+  /// Placement rule for anchoring a leaf: refine its parent if that has only leaf children, else
+  /// subdivide the leaf.
   NodeId target_for_leaf(NodeId leaf) const {
     NodeId p = *nodes[leaf].parent;
     return all_children_leaves(p) ? p : leaf;
@@ -192,9 +209,140 @@ struct HierarchicalTriangulation::Impl {
     return out;
   }
 
-  // Insert points and constraints in node n's CDT, then rebuild n's children from its faces.
+  // HEdges --------------------------------------------------------------------------------------
+
+  HEdgeId hedge_for(VertexId u, VertexId w) {
+    std::pair<VertexId, VertexId> key = std::minmax(u, w);
+    auto it = hedge_index.find(key);
+    if (it != hedge_index.end()) return it->second;
+    HEdgeId id;
+    if (!free_hedges.empty()) {
+      id = free_hedges.back();
+      free_hedges.pop_back();
+      hedges[id] = {key.first, key.second, {}, {}};
+      hedge_state[id] = HEdgeState::unsplit_top;
+    } else {
+      id = static_cast<HEdgeId>(hedges.size());
+      hedges.push_back({key.first, key.second, {}, {}});
+      hedge_state.push_back(HEdgeState::unsplit_top);
+    }
+    hedge_index.emplace(key, id);
+    return id;
+  }
+
+  /// Recycle e if nothing refers to it: no user, not split, not a sub-HEdge. (A segment that is
+  /// an edge again later gets a new HEdge, which holds the same: nothing lies inside it.)
+  void release_if_unused(HEdgeId e) {
+    if (!hedges[e].users.empty() || hedge_state[e] != HEdgeState::unsplit_top) return;
+    hedge_index.erase({hedges[e].a, hedges[e].b});
+    hedges[e] = {};
+    hedge_state[e] = HEdgeState::free;
+    free_hedges.push_back(e);
+  }
+
+  /// Record that segment uw, a node edge on the line of HEdge x and inside it, exists: the sub-HEdge
+  /// tree under x is split at u and w where they are inside the HEdge it reaches.
   //
-  //   before: n a leaf (or with leaf children)   after: n's CDT holds p; each face a new leaf
+  //   x: a ------------------ b      piece u-w inside x      x: a ---- u ------ w ---- b
+  //      (unsplit)                   ----------------->         sub: au, uw, wb
+  //
+  // Partitions nest (the leaves were conforming before, and both sides of a segment receive the
+  // same points), so a piece straddling a split point is a broken invariant.
+  void add_piece(HEdgeId x, VertexId u, VertexId w) {
+    const Point_2 a = pos(hedges[x].a), b = pos(hedges[x].b);
+    Rational tu = param(a, b, pos(u)), tw = param(a, b, pos(w));
+    if (tw < tu) {
+      std::swap(tu, tw);
+      std::swap(u, w);
+    }
+    if (sgn(tu) == 0 && tw == 1) return;
+    if (hedges[x].sub.empty()) {
+      std::vector<VertexId> ends{hedges[x].a};
+      if (sgn(tu) > 0) ends.push_back(u);
+      if (tw < 1) ends.push_back(w);
+      ends.push_back(hedges[x].b);
+      std::vector<HEdgeId> sub;
+      for (std::size_t i = 0; i + 1 < ends.size(); ++i) sub.push_back(hedge_for(ends[i], ends[i + 1]));
+      for (HEdgeId e : sub) hedge_state[e] = HEdgeState::kept;
+      hedge_state[x] = HEdgeState::kept;
+      hedges[x].sub = std::move(sub);
+      newly_split.push_back(x);
+      return;
+    }
+    std::vector<HEdgeId> sub = hedges[x].sub;
+    for (HEdgeId s : sub) {
+      Rational s0 = param(a, b, pos(hedges[s].a)), s1 = param(a, b, pos(hedges[s].b));
+      if (s1 < s0) std::swap(s0, s1);
+      if (s0 <= tu && tw <= s1) return add_piece(s, u, w);
+      if (tu < s1 && s0 < tw)
+        throw std::logic_error("mesh: a node edge straddles a split point of its HEdge (partitions do not nest)");
+    }
+    throw std::logic_error("mesh: a node edge is not inside its parent's HEdge");
+  }
+
+  /// The ends of the sub-HEdges under e, strictly inside e, in order from e.a to e.b.
+  void collect_split_points(HEdgeId e, std::vector<VertexId>& out) const {
+    std::vector<HEdgeId> stack{e};
+    std::set<VertexId> inner;
+    while (!stack.empty()) {
+      const HEdge& h = hedges[stack.back()];
+      stack.pop_back();
+      for (HEdgeId s : h.sub) {
+        inner.insert(hedges[s].a);
+        inner.insert(hedges[s].b);
+        stack.push_back(s);
+      }
+    }
+    inner.erase(hedges[e].a);
+    inner.erase(hedges[e].b);
+    const Point_2& a = pos(hedges[e].a);
+    const Point_2& b = pos(hedges[e].b);
+    std::vector<std::pair<Rational, VertexId>> along;
+    for (VertexId v : inner) along.emplace_back(param(a, b, pos(v)), v);
+    std::sort(along.begin(), along.end());
+    for (const auto& [t, v] : along) out.push_back(v);
+  }
+
+  /// Make c a user of its three edges' HEdges, and split its parent's HEdges where c's edges lie
+  /// on them.
+  void register_edges(NodeId c) {
+    NodeId parent = *nodes[c].parent;
+    for (std::size_t k = 0; k < 3; ++k) {
+      VertexId u = nodes[c].corners[k], w = nodes[c].corners[(k + 1) % 3];
+      HEdgeId e = hedge_for(u, w);
+      nodes[c].edges[k] = e;
+      hedges[e].users.push_back(c);
+      // On the parent's boundary?
+      std::size_t count = parent == 0 ? polygon.size() : 3;
+      for (std::size_t j = 0; j < count; ++j) {
+        HEdgeId pe = parent == 0 ? polygon_edges[j] : nodes[parent].edges[j];
+        const Point_2& p0 = pos(hedges[pe].a);
+        const Point_2& p1 = pos(hedges[pe].b);
+        if (on_closed_segment(p0, p1, pos(u)) && on_closed_segment(p0, p1, pos(w))) {
+          add_piece(pe, u, w);
+          break;
+        }
+      }
+    }
+  }
+
+  void kill(NodeId c) {
+    for (NodeId g : nodes[c].children) kill(g);
+    nodes[c].alive = false;
+    if (nodes[c].cdt) --nodes[*nodes[c].parent].subdivided;
+    for (HEdgeId e : nodes[c].edges) {
+      auto& users = hedges[e].users;
+      users.erase(std::remove(users.begin(), users.end(), c), users.end());
+      release_if_unused(e);
+    }
+  }
+
+  // Insertion -----------------------------------------------------------------------------------
+
+  // Insert points and constraints in node n's CDT, then rebuild n's children from its faces: a
+  // face already a child keeps its node, a new face becomes a new leaf, a child no longer a face dies.
+  //
+  //   before: n a leaf (or with leaf children)   after: n's CDT holds p; each face a leaf
   //        c2                                          c2
   //       /  \ .                                      / | \ .
   //      / p  \ .       insert p                    /  p  \ .
@@ -210,6 +358,7 @@ struct HierarchicalTriangulation::Impl {
       }
       for (std::size_t i = 0; i < 3; ++i) cdt->insert_constraint(h[i], h[(i + 1) % 3]);
       nodes[n].cdt = std::move(cdt);
+      if (n != 0) ++nodes[*nodes[n].parent].subdivided;
     }
     CDT& cdt = *nodes[n].cdt;
 
@@ -224,68 +373,180 @@ struct HierarchicalTriangulation::Impl {
     }
 
     // Name the vertices CGAL constructed where constraints cross
-    for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
-      if (v->info().id >= 0) continue;
-      Point_2 p = from_cgal(v->point());
-      v->info().id = vertex_for(p, prov);
+    if (!work.segments.empty()) {
+      for (auto v = cdt.finite_vertices_begin(); v != cdt.finite_vertices_end(); ++v) {
+        if (v->info().id >= 0) continue;
+        Point_2 p = from_cgal(v->point());
+        v->info().id = vertex_for(p, prov);
+      }
     }
 
-    // Rebuild the children from the faces (the root keeps only faces inside the polygon)
-    for (NodeId c : nodes[n].children) nodes[c].alive = false;
-    nodes[n].children.clear();
-    std::vector<std::array<VertexId, 3>> faces;
+    // Faces still a child keep their node (CGAL leaves untouched faces, and their info, alone);
+    // the others are new. Key: corners rotated so the smallest id comes first.
+    ++epoch;
+    mark.resize(nodes.size(), 0);
+    std::vector<std::pair<std::array<VertexId, 3>, CDT::Face_handle>> fresh;
     for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
       std::array<VertexId, 3> c;
       for (int i = 0; i < 3; ++i) c[static_cast<std::size_t>(i)] = static_cast<VertexId>(f->vertex(i)->info().id);
+      std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+      std::int64_t id = f->info().child;
+      if (id >= 0) {
+        const Node& old = nodes[static_cast<std::size_t>(id)];
+        if (old.alive && old.parent == n && old.corners == c) {
+          mark[static_cast<std::size_t>(id)] = epoch;
+          continue;
+        }
+      }
+      f->info().child = -1;
+      // The root keeps only faces inside the polygon
       if (n == 0) {
         Rational cx = (pos(c[0]).x + pos(c[1]).x + pos(c[2]).x) / 3;
         Rational cy = (pos(c[0]).y + pos(c[1]).y + pos(c[2]).y) / 3;
         if (bounded_side(polygon_points, Point_2{cx, cy}) != BoundedSide::inside) continue;
       }
-      // Rotate so the smallest id comes first: a deterministic key
-      std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
-      faces.push_back(c);
+      fresh.emplace_back(c, f);
     }
-    std::sort(faces.begin(), faces.end());
-    for (const auto& c : faces) {
+    std::sort(fresh.begin(), fresh.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+
+    // Keep, kill, create (new ids are larger, so children stay by increasing id)
+    std::vector<NodeId> children;
+    for (NodeId c : nodes[n].children) {
+      if (mark[c] == epoch)
+        children.push_back(c);
+      else
+        kill(c);
+    }
+    for (const auto& [c, f] : fresh) {
       NodeId id = static_cast<NodeId>(nodes.size());
       Node child;
       child.parent = n;
       child.level = nodes[n].level + 1;
       child.corners = c;
       nodes.push_back(std::move(child));
-      nodes[n].children.push_back(id);
+      register_edges(id);
+      f->info().child = id;
+      children.push_back(id);
     }
+    nodes[n].children = std::move(children);
   }
 
-  void apply_all(const std::map<NodeId, Work>& groups, const Provenance& prov) {
-    for (const auto& [n, work] : groups) apply(n, work, prov);
+  /// The children of n whose closed triangle holds p, where p is not a vertex of n's CDT.
+  std::vector<NodeId> children_holding(NodeId n, const Point_2& p) const {
+    CDT::Locate_type lt;
+    int li = 0;
+    CDT::Face_handle f = nodes[n].cdt->locate(to_cgal(p), lt, li);
+    std::vector<NodeId> out;
+    auto add = [&](CDT::Face_handle g) {
+      if (!nodes[n].cdt->is_infinite(g) && g->info().child >= 0) out.push_back(static_cast<NodeId>(g->info().child));
+    };
+    if (lt == CDT::FACE) add(f);
+    if (lt == CDT::EDGE) {
+      add(f);
+      add(f->neighbor(li));
+    }
+    return out;
   }
 
-  // Matching (paper Fig. 4): a vertex created by this operation that lies inside an edge of a leaf
-  // is inserted in that leaf (by the placement rule), until no leaf has one. Vertices older than
-  // the operation cannot hang (the leaves were conforming before), and matching creates none.
-  // Cost: O(leaves * new vertices) per round.
-  void match(VertexId first_new, const Provenance& prov) {
-    for (;;) {
-      std::map<NodeId, Work> groups;
-      for (NodeId leaf : live_leaves()) {
-        std::array<Point_2, 3> t = triangle(leaf);
-        for (VertexId v = first_new; v < vertices.size(); ++v)
-          for (std::size_t i = 0; i < 3; ++i)
-            if (on_open_segment(t[i], t[(i + 1) % 3], pos(v))) groups[target_for_leaf(leaf)].points.push_back(pos(v));
+  void leaves_holding(NodeId n, const Point_2& p, std::vector<NodeId>& out) const {
+    if (is_leaf(n)) {
+      out.push_back(n);
+      return;
+    }
+    CDT::Locate_type lt;
+    int li = 0;
+    CDT::Face_handle f = nodes[n].cdt->locate(to_cgal(p), lt, li);
+    if (lt == CDT::VERTEX) {
+      // p is a corner of every child around it
+      CDT::Face_circulator fc = nodes[n].cdt->incident_faces(f->vertex(li)), done = fc;
+      do {
+        if (!nodes[n].cdt->is_infinite(fc) && fc->info().child >= 0)
+          leaves_holding(static_cast<NodeId>(fc->info().child), p, out);
+      } while (++fc != done);
+      return;
+    }
+    for (NodeId c : children_holding(n, p)) leaves_holding(c, p, out);
+  }
+
+  /// Placement rule (see the header): insert into n's CDT if n is a leaf or has only leaf children,
+  /// else pass each point and each clipped piece of segment to the children holding it.
+  /// A piece that is a whole edge of a leaf does not subdivide it: that edge is constrained in the
+  /// leaf's parent if the parent has only leaf children (it may be refined later), and needs nothing
+  /// otherwise (it stays a leaf edge while the parent has a subdivided child, and a subdivided leaf
+  /// constrains its boundary).
+  void distribute(NodeId n, const Work& work, const Provenance& prov) {
+    if (is_leaf(n) || all_children_leaves(n)) {
+      if (is_leaf(n)) {
+        Work needed, edges;
+        needed.points = work.points;
+        std::array<Point_2, 3> t = triangle(n);
+        for (const auto& s : work.segments) (is_edge_of(t, s) ? edges : needed).segments.push_back(s);
+        // A whole edge must be constrained in a parent that may be refined later
+        NodeId parent = *nodes[n].parent;
+        if (!edges.segments.empty() && all_children_leaves(parent)) apply(parent, edges, prov);
+        if (needed.points.empty() && needed.segments.empty()) return;
+        apply(n, needed, prov);
+      } else {
+        apply(n, work, prov);
       }
-      if (groups.empty()) return;
-      apply_all(groups, prov);
+      return;
+    }
+    std::map<NodeId, Work> parts;
+    for (const Point_2& p : work.points)
+      for (NodeId c : children_holding(n, p)) parts[c].points.push_back(p);
+    for (const auto& [a, b] : work.segments) {
+      for (NodeId c : nodes[n].children) {
+        std::array<Point_2, 3> t = triangle(c);
+        if (!boxes_meet(a, b, t)) continue;
+        if (auto piece = clip(a, b, t)) parts[c].segments.push_back(*piece);
+      }
+    }
+    for (const auto& [c, w] : parts) distribute(c, w, prov);
+  }
+
+  static bool is_edge_of(const std::array<Point_2, 3>& t, const std::pair<Point_2, Point_2>& s) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      const Point_2& e0 = t[i];
+      const Point_2& e1 = t[(i + 1) % 3];
+      if ((s.first == e0 && s.second == e1) || (s.first == e1 && s.second == e0)) return true;
+    }
+    return false;
+  }
+
+  static bool boxes_meet(const Point_2& a, const Point_2& b, const std::array<Point_2, 3>& t) {
+    auto lo_hi = [](const Rational& x, const Rational& y, const Rational& z, const Rational& lo, const Rational& hi) {
+      return !(std::max({x, y, z}) < lo || std::min({x, y, z}) > hi);
+    };
+    return lo_hi(t[0].x, t[1].x, t[2].x, std::min(a.x, b.x), std::max(a.x, b.x)) &&
+           lo_hi(t[0].y, t[1].y, t[2].y, std::min(a.y, b.y), std::max(a.y, b.y));
+  }
+
+  // Anchoring (paper Fig. 4): a leaf using a split HEdge gets the split points (by the placement
+  // rule), until no leaf edge is split. Only insertions split HEdges, and anchoring inserts only
+  // existing points on existing edges, so this ends.
+  // Cost: proportional to the leaves along the split HEdges, per round.
+  void anchor(const Provenance& prov) {
+    while (!newly_split.empty()) {
+      std::vector<HEdgeId> split;
+      split.swap(newly_split);
+      std::sort(split.begin(), split.end());
+      split.erase(std::unique(split.begin(), split.end()), split.end());
+      std::map<NodeId, Work> groups;
+      for (HEdgeId e : split) {
+        std::vector<VertexId> points;
+        collect_split_points(e, points);
+        for (NodeId u : hedges[e].users) {
+          if (!nodes[u].alive || !is_leaf(u)) continue;
+          for (VertexId v : points) groups[target_for_leaf(u)].points.push_back(pos(v));
+        }
+      }
+      for (const auto& [n, work] : groups) apply(n, work, prov);
     }
   }
 
-  void check_node_for_insertion(NodeId at) const {
+  void check_live(NodeId at) const {
     if (at >= nodes.size() || !nodes[at].alive)
       throw std::invalid_argument("mesh insertion: node " + std::to_string(at) + " is not a live node");
-    if (!is_leaf(at) && !all_children_leaves(at))
-      throw std::invalid_argument("mesh insertion: node " + std::to_string(at) +
-                                  " has a subdivided child; insert at its leaves instead");
   }
 
   // Tag the vertices on ab (DESIGN.md sec. 4): coincident_discontinuities when another inserted
@@ -341,6 +602,14 @@ struct HierarchicalTriangulation::Impl {
                                     " leaves the polygon (its point " + str(m) + " is outside)");
     }
   }
+
+  void insert_segment(const Point_2& a, const Point_2& b, const Provenance& prov, NodeId at) {
+    VertexId first_new = static_cast<VertexId>(vertices.size());
+    constraints.push_back({a, b, prov});
+    distribute(at, Work{{}, {{a, b}}}, prov);
+    anchor(prov);
+    tag_segment(a, b, first_new);
+  }
 };
 
 HierarchicalTriangulation::HierarchicalTriangulation(const std::vector<Point_2>& polygon)
@@ -364,6 +633,11 @@ HierarchicalTriangulation::HierarchicalTriangulation(const std::vector<Point_2>&
   m->polygon_points = pts;
   Provenance original{ProvenanceKind::original, {}};
   for (const Point_2& p : pts) m->polygon.push_back(m->vertex_for(p, original));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    HEdgeId e = m->hedge_for(m->polygon[i], m->polygon[(i + 1) % pts.size()]);
+    m->hedges[e].users.push_back(0);
+    m->polygon_edges.push_back(e);
+  }
 
   // Level 0: the CDT of the polygon, its boundary constrained
   m->nodes.emplace_back();
@@ -376,89 +650,48 @@ HierarchicalTriangulation::HierarchicalTriangulation(const std::vector<Point_2>&
   for (std::size_t i = 0; i < h.size(); ++i) cdt->insert_constraint(h[i], h[(i + 1) % h.size()]);
   m->nodes[0].cdt = std::move(cdt);
   m->apply(0, {}, original);
+  m->newly_split.clear();
 }
 
 HierarchicalTriangulation::~HierarchicalTriangulation() = default;
 HierarchicalTriangulation::HierarchicalTriangulation(HierarchicalTriangulation&&) noexcept = default;
 HierarchicalTriangulation& HierarchicalTriangulation::operator=(HierarchicalTriangulation&&) noexcept = default;
 
-VertexId HierarchicalTriangulation::insert_point(const Point_2& p_in, Provenance provenance) {
-  Point_2 p = canonical(p_in);
-  if (auto v = find_vertex(p)) return *v;
-  if (bounded_side(m->polygon_points, p) == BoundedSide::outside)
-    throw std::invalid_argument("mesh insert_point: point " + str(p) + " is outside the polygon");
-  VertexId first_new = static_cast<VertexId>(m->vertices.size());
-  VertexId v = m->vertex_for(p, provenance);
-  std::map<NodeId, Impl::Work> groups;
-  for (NodeId leaf : m->live_leaves())
-    if (in_closed_triangle(m->triangle(leaf), p)) groups[m->target_for_leaf(leaf)].points.push_back(p);
-  m->apply_all(groups, provenance);
-  m->match(first_new, provenance);
-  m->tag_point(v);
-  return v;
+VertexId HierarchicalTriangulation::insert_point(const Point_2& p, Provenance provenance) {
+  return insert_point(p, std::move(provenance), root());
 }
 
 VertexId HierarchicalTriangulation::insert_point(const Point_2& p_in, Provenance provenance, NodeId at) {
   Point_2 p = canonical(p_in);
-  m->check_node_for_insertion(at);
-  if (!m->in_node(at, p))
+  m->check_live(at);
+  if (!m->in_node(at, p)) {
+    if (at == 0) throw std::invalid_argument("mesh insert_point: point " + str(p) + " is outside the polygon");
     throw std::invalid_argument("mesh insert_point: point " + str(p) + " is not in node " + std::to_string(at));
-  if (at != 0) {
-    for (VertexId c : m->nodes[at].corners)
-      if (m->pos(c) == p) return c;
   }
-  VertexId first_new = static_cast<VertexId>(m->vertices.size());
+  // An existing vertex in at's closed triangle is already at every level below at that holds it
+  if (auto v = find_vertex(p)) return *v;
   VertexId v = m->vertex_for(p, provenance);
-  m->apply(at, Impl::Work{{p}, {}}, provenance);
-  m->match(first_new, provenance);
+  m->distribute(at, Impl::Work{{p}, {}}, provenance);
+  m->anchor(provenance);
   m->tag_point(v);
   return v;
 }
 
-void HierarchicalTriangulation::insert_segment(const Point_2& a_in, const Point_2& b_in, Provenance provenance) {
-  Point_2 a = canonical(a_in), b = canonical(b_in);
-  if (a == b) throw std::invalid_argument("mesh insert_segment: degenerate segment at " + str(a));
-  m->check_segment_in_polygon(a, b);
-  VertexId first_new = static_cast<VertexId>(m->vertices.size());
-  m->constraints.push_back({a, b, provenance});
-
-  // Clip ab to every leaf. A piece that is a whole edge of a leaf needs no new vertex, but the
-  // edge must become constrained in the parent's CDT if that is refined (or a later insertion
-  // could flip it away); a subdivided leaf constrains its boundary anyway.
-  std::map<NodeId, Impl::Work> groups;
-  for (NodeId leaf : m->live_leaves()) {
-    std::array<Point_2, 3> t = m->triangle(leaf);
-    auto piece = clip(a, b, t);
-    if (!piece) continue;
-    bool is_edge = false;
-    for (std::size_t i = 0; i < 3; ++i) {
-      const Point_2& e0 = t[i];
-      const Point_2& e1 = t[(i + 1) % 3];
-      if ((piece->first == e0 && piece->second == e1) || (piece->first == e1 && piece->second == e0)) is_edge = true;
-    }
-    NodeId target = m->target_for_leaf(leaf);
-    if (!is_edge || target != leaf) groups[target].segments.push_back(*piece);
-  }
-  m->apply_all(groups, provenance);
-  m->match(first_new, provenance);
-  m->tag_segment(a, b, first_new);
+void HierarchicalTriangulation::insert_segment(const Point_2& a, const Point_2& b, Provenance provenance) {
+  insert_segment(a, b, std::move(provenance), root());
 }
 
 void HierarchicalTriangulation::insert_segment(const Point_2& a_in, const Point_2& b_in, Provenance provenance,
                                                NodeId at) {
   Point_2 a = canonical(a_in), b = canonical(b_in);
   if (a == b) throw std::invalid_argument("mesh insert_segment: degenerate segment at " + str(a));
-  m->check_node_for_insertion(at);
+  m->check_live(at);
   if (at == 0)
     m->check_segment_in_polygon(a, b);
   else if (!m->in_node(at, a) || !m->in_node(at, b))
     throw std::invalid_argument("mesh insert_segment: segment " + str(a) + " - " + str(b) + " is not in node " +
                                 std::to_string(at));
-  VertexId first_new = static_cast<VertexId>(m->vertices.size());
-  m->constraints.push_back({a, b, provenance});
-  m->apply(at, Impl::Work{{}, {{a, b}}}, provenance);
-  m->match(first_new, provenance);
-  m->tag_segment(a, b, first_new);
+  m->insert_segment(a, b, provenance, at);
 }
 
 std::size_t HierarchicalTriangulation::vertex_count() const { return m->vertices.size(); }
@@ -491,6 +724,29 @@ int HierarchicalTriangulation::depth() const {
   for (NodeId n = 1; n < m->nodes.size(); ++n)
     if (m->nodes[n].alive) d = std::max(d, m->nodes[n].level);
   return d;
+}
+std::vector<NodeId> HierarchicalTriangulation::locate(const Point_2& p_in) const {
+  Point_2 p = canonical(p_in);
+  std::vector<NodeId> out;
+  if (bounded_side(m->polygon_points, p) == BoundedSide::outside) return out;
+  m->leaves_holding(0, p, out);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::size_t HierarchicalTriangulation::hedge_count() const { return m->hedges.size() - m->free_hedges.size(); }
+const HEdge& HierarchicalTriangulation::hedge(HEdgeId e) const { return m->hedges.at(e); }
+HEdgeId HierarchicalTriangulation::edge(NodeId n, std::size_t k) const { return m->nodes.at(n).edges.at(k); }
+std::optional<HEdgeId> HierarchicalTriangulation::find_hedge(VertexId u, VertexId w) const {
+  auto it = m->hedge_index.find(std::minmax(u, w));
+  if (it == m->hedge_index.end()) return std::nullopt;
+  return it->second;
+}
+std::vector<VertexId> HierarchicalTriangulation::split_points(HEdgeId e) const {
+  std::vector<VertexId> out;
+  m->collect_split_points(e, out);
+  return out;
 }
 
 bool HierarchicalTriangulation::is_valid(std::ostream* why) const {
@@ -567,6 +823,47 @@ bool HierarchicalTriangulation::is_valid(std::ostream* why) const {
       reach = std::max(reach, hi);
     }
     if (reach != 1) return fail("constraint " + str(k.a) + " - " + str(k.b) + " is not a union of leaf edges");
+  }
+  // Every vertex is a corner of a leaf
+  std::vector<bool> cornered(s.vertices.size(), false);
+  for (NodeId l : leaves)
+    for (VertexId v : s.nodes[l].corners) cornered[v] = true;
+  for (VertexId v = 0; v < s.vertices.size(); ++v)
+    if (!cornered[v]) return fail("vertex " + std::to_string(v) + " is a corner of no leaf");
+  // HEdges: node edges name their HEdge, users are live, subs tile their HEdge, leaf edges unsplit
+  for (NodeId n = 1; n < s.nodes.size(); ++n) {
+    if (!s.nodes[n].alive) continue;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const HEdge& e = s.hedges[s.nodes[n].edges[k]];
+      std::pair<VertexId, VertexId> ends = std::minmax(s.nodes[n].corners[k], s.nodes[n].corners[(k + 1) % 3]);
+      if (e.a != ends.first || e.b != ends.second) return fail("node " + std::to_string(n) + " has a wrong HEdge");
+      if (std::find(e.users.begin(), e.users.end(), n) == e.users.end())
+        return fail("node " + std::to_string(n) + " is not a user of its HEdge");
+      if (s.is_leaf(n) && !e.sub.empty()) return fail("leaf " + std::to_string(n) + " has a split HEdge");
+    }
+  }
+  for (HEdgeId id = 0; id < s.hedges.size(); ++id) {
+    if (s.hedge_state[id] == Impl::HEdgeState::free) continue;
+    const HEdge& e = s.hedges[id];
+    auto found = s.hedge_index.find({e.a, e.b});
+    if (found == s.hedge_index.end() || found->second != id)
+      return fail("HEdge " + std::to_string(id) + " is not indexed by its ends");
+    for (NodeId u : e.users)
+      if (!s.nodes[u].alive) return fail("HEdge " + std::to_string(id) + " has a dead user");
+    if (e.sub.empty()) continue;
+    const Point_2& a = s.pos(e.a);
+    const Point_2& b = s.pos(e.b);
+    Rational reach = 0;
+    for (HEdgeId sid : e.sub) {
+      const HEdge& x = s.hedges[sid];
+      if (!on_closed_segment(a, b, s.pos(x.a)) || !on_closed_segment(a, b, s.pos(x.b)))
+        return fail("a sub-HEdge of HEdge " + std::to_string(id) + " is off its segment");
+      Rational t0 = param(a, b, s.pos(x.a)), t1 = param(a, b, s.pos(x.b));
+      if (t1 < t0) std::swap(t0, t1);
+      if (t0 != reach || t1 <= t0) return fail("the sub-HEdges of HEdge " + std::to_string(id) + " do not tile it");
+      reach = t1;
+    }
+    if (reach != 1) return fail("the sub-HEdges of HEdge " + std::to_string(id) + " do not reach its end");
   }
   // The vertex index names each point once
   for (VertexId v = 0; v < s.vertices.size(); ++v)

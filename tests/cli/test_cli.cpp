@@ -27,7 +27,7 @@ TEST_CASE("usage errors exit 2", "[cli]") {
 
 TEST_CASE("commands not built yet say so and exit 2", "[cli]") {
   std::string scene = source_path("scenes/cornell_box.obj");
-  for (const char* cmd : {"skeleton ", "solve --method vdhr "}) {
+  for (const char* cmd : {"skeleton --check ", "solve --method vdhr "}) {
     RunResult r = run_cli(std::string(cmd) + scene);
     CHECK(r.status == 2);
     CHECK(r.err.find("not built yet") != std::string::npos);

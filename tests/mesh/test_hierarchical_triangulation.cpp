@@ -2,6 +2,8 @@
 // leaf edges, matching across neighbours and levels, provenance and degeneracy tags.
 #include "penumbra/mesh/hierarchical_triangulation.hpp"
 
+#include "mesh/conformity.hpp"
+
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
 
@@ -12,86 +14,11 @@
 #include <stdexcept>
 
 using namespace penumbra;
+using namespace penumbra::mesh_checks;
 
 namespace {
 
 Point_2 pt(const Rational& x, const Rational& y) { return {x, y}; }
-
-/// n/2 in lowest terms (mpq_class(n, d) is not canonicalized).
-Rational half(int n) {
-  Rational q(n, 2);
-  q.canonicalize();
-  return q;
-}
-
-Rational cross(const Point_2& o, const Point_2& a, const Point_2& b) {
-  Rational r = (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-  return r;
-}
-
-bool on_closed_segment(const Point_2& a, const Point_2& b, const Point_2& p) {
-  if (sgn(cross(a, b, p)) != 0) return false;
-  return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
-         p.y <= std::max(a.y, b.y);
-}
-
-const Point_2& P(const HierarchicalTriangulation& h, VertexId v) { return h.vertex(v).position; }
-
-Rational leaf_area_sum(const HierarchicalTriangulation& h) {
-  Rational sum = 0;
-  for (NodeId l : h.leaves()) {
-    const auto& c = h.corners(l);
-    Rational a = cross(P(h, c[0]), P(h, c[1]), P(h, c[2])) / 2;
-    if (sgn(a) <= 0) return -1;
-    sum += a;
-  }
-  return sum;
-}
-
-/// The statements of issue 5, checked here independently of is_valid().
-/// Empty if conforming, else what is wrong.
-std::string conformity_error(const HierarchicalTriangulation& h) {
-  std::ostringstream why;
-  if (!h.is_valid(&why)) return "is_valid: " + why.str();
-  // Leaves tile the polygon exactly
-  if (leaf_area_sum(h) != h.polygon_area()) return "leaf areas do not sum to the polygon area";
-  // Every leaf edge is on the boundary or shared by exactly two leaves
-  std::map<std::pair<VertexId, VertexId>, int> directed;
-  for (NodeId l : h.leaves()) {
-    const auto& c = h.corners(l);
-    for (std::size_t i = 0; i < 3; ++i) ++directed[{c[i], c[(i + 1) % 3]}];
-  }
-  const auto& poly = h.polygon();
-  for (const auto& [e, n] : directed) {
-    if (n != 1) return "a directed edge in two leaves";
-    if (directed.count({e.second, e.first})) continue;
-    bool boundary = false;
-    for (std::size_t i = 0; i < poly.size() && !boundary; ++i) {
-      const Point_2& p = P(h, poly[i]);
-      const Point_2& q = P(h, poly[(i + 1) % poly.size()]);
-      boundary = on_closed_segment(p, q, P(h, e.first)) && on_closed_segment(p, q, P(h, e.second));
-    }
-    if (!boundary) return "an unshared leaf edge off the boundary";
-  }
-  // Every inserted constraint is a union of leaf edges: the leaf edges on it cover it
-  for (const MeshConstraint& k : h.constraints()) {
-    bool horizontal = k.a.x == k.b.x;
-    auto coord = [&](const Point_2& p) -> const Rational& { return horizontal ? p.y : p.x; };
-    Rational lo = std::min(coord(k.a), coord(k.b)), hi = std::max(coord(k.a), coord(k.b));
-    std::vector<std::pair<Rational, Rational>> spans;
-    for (const auto& [e, n] : directed) {
-      if (!on_closed_segment(k.a, k.b, P(h, e.first)) || !on_closed_segment(k.a, k.b, P(h, e.second))) continue;
-      Rational u = coord(P(h, e.first)), v = coord(P(h, e.second));
-      spans.push_back({std::min(u, v), std::max(u, v)});
-    }
-    std::sort(spans.begin(), spans.end());
-    Rational reach = lo;
-    for (const auto& [u, v] : spans)
-      if (u <= reach) reach = std::max(reach, v);
-    if (reach != hi) return "a constraint is not a union of leaf edges";
-  }
-  return {};
-}
 
 void require_conforming(const HierarchicalTriangulation& h) {
   std::string e = conformity_error(h);
@@ -173,9 +100,8 @@ TEST_CASE("subdividing a leaf makes a new level sharing its vertices (Fig. 3, 5)
   }
   CHECK(leaves_at(h, v).size() == 3);
   require_conforming(h);
-  // A subdivided node with a subdivided child refuses insertion at itself
-  CHECK_THROWS_AS(h.insert_point(pt(1, 1), grid, h.root()), std::invalid_argument);
   CHECK_THROWS_AS(h.insert_point(pt(100, 1), grid, h.leaves().front()), std::invalid_argument);
+  CHECK_THROWS_AS(h.insert_point(pt(1, 1), grid, 100000), std::invalid_argument);
 }
 
 TEST_CASE("matching: a point on an edge shared across levels is in both sides (Fig. 4)", "[mesh]") {
@@ -317,7 +243,8 @@ namespace {
 
 struct Op {
   int kind;              // 0: point at leaves, 1: point at a random leaf (new level), 2: segment,
-                         // 3: point refining a node with leaf children, 4: segment in a random leaf
+                         // 3: point at a random leaf's ancestor (w[0] % 3 + 1 levels up, at most
+                         // the root), 4: segment in a random leaf, 5: segment at a random ancestor
   int leaf;              // which leaf, modulo the count
   std::array<int, 3> w;  // barycentric weights (kind 1)
   std::array<int, 4> xy; // lattice coordinates in half units (kinds 0 and 2)
@@ -330,7 +257,7 @@ void showValue(const Op& op, std::ostream& os) {
 
 rc::Gen<Op> gen_op(int half_units) {
   return rc::gen::build<Op>(
-      rc::gen::set(&Op::kind, rc::gen::inRange(0, 5)), rc::gen::set(&Op::leaf, rc::gen::inRange(0, 1000)),
+      rc::gen::set(&Op::kind, rc::gen::inRange(0, 6)), rc::gen::set(&Op::leaf, rc::gen::inRange(0, 1000)),
       rc::gen::set(&Op::w,
                    rc::gen::map(rc::gen::tuple(rc::gen::inRange(0, 4), rc::gen::inRange(0, 4), rc::gen::inRange(1, 4)),
                                 [](auto t) {
@@ -353,13 +280,9 @@ void run_ops(HierarchicalTriangulation& h, const std::vector<Op>& ops) {
     try {
       if (op.kind == 0) {
         h.insert_point(a, grid);
-      } else if (op.kind == 1 || op.kind == 3 || op.kind == 4) {
-        NodeId l = leaves[static_cast<std::size_t>(op.leaf) % leaves.size()];
-        if (op.kind == 3) l = *h.parent(l);
-        if (op.kind == 3 && (l == h.root() || !std::all_of(h.children(l).begin(), h.children(l).end(),
-                                                           [&](NodeId c) { return h.is_leaf(c); })))
-          continue;
-        auto c = h.corners(l);
+      } else if (op.kind != 2) {
+        NodeId leaf = leaves[static_cast<std::size_t>(op.leaf) % leaves.size()];
+        auto c = h.corners(leaf);
         auto bary = [&](int w0, int w1, int w2) {
           int s = w0 + w1 + w2;
           Rational x = (w0 * P(h, c[0]).x + w1 * P(h, c[1]).x + w2 * P(h, c[2]).x) / s;
@@ -367,7 +290,17 @@ void run_ops(HierarchicalTriangulation& h, const std::vector<Op>& ops) {
           return pt(x, y);
         };
         Point_2 p = bary(op.w[0], op.w[1], op.w[2]);
-        if (op.kind == 4) {
+        // The points are in the leaf, so in each of its ancestors: any of them, the root
+        // included, takes them
+        NodeId l = leaf;
+        if (op.kind == 3 || op.kind == 5)
+          for (int up = 0; up <= op.w[0] % 3 && l != h.root(); ++up) l = *h.parent(l);
+        if (op.kind == 5 && l != h.root()) {
+          // A segment across the ancestor: it meets its subdivided children too
+          c = h.corners(l);
+          p = bary(op.w[0], op.w[1], op.w[2]);
+        }
+        if (op.kind == 4 || op.kind == 5) {
           Point_2 q = bary(op.w[2], op.w[0], op.w[1]);
           if (p != q) h.insert_segment(p, q, event(static_cast<std::uint32_t>(op.leaf)), l);
         } else {
@@ -409,33 +342,10 @@ TEST_CASE("conformity in a non-convex polygon; exactly the segments leaving it a
     for (const Op& op : ops) {
       Point_2 a = pt(half(op.xy[0]), half(op.xy[1]));
       Point_2 b = pt(half(op.xy[2]), half(op.xy[3]));
-      // Independent rule for the L shape [0,4]^2 minus (2,4]^2: a segment leaves it iff some
-      // point of it has x > 2 and y > 2; on a segment that is tested at its endpoints and where
-      // it crosses x = 2 or y = 2 (both coordinates are monotone along it).
+      // Independent rule for the L shape [0,4]^2 minus (2,4]^2 (conformity.hpp)
       auto outside = [](const Point_2& p) { return p.x > 2 && p.y > 2; };
-      bool leaves = outside(a) || outside(b);
       if (op.kind == 2 && a != b) {
-        // The open region x > 2, y > 2 is convex; ab meets it iff the part of ab with x >= 2 and
-        // y >= 2 has a point with x > 2 and y > 2: clip ab to x >= 2, y >= 2 exactly
-        Rational lo = 0, hi = 1;
-        auto keep_ge = [&](const Rational& fa, const Rational& fb) { // keep fa + t (fb - fa) >= 0
-          if (fa == fb) {
-            if (sgn(fa) < 0) hi = -1;
-            return;
-          }
-          Rational t = fa / (fa - fb);
-          if (fb > fa)
-            lo = std::max(lo, t);
-          else
-            hi = std::min(hi, t);
-        };
-        keep_ge(a.x - 2, b.x - 2);
-        keep_ge(a.y - 2, b.y - 2);
-        if (lo <= hi) {
-          Rational mid = (lo + hi) / 2;
-          Point_2 m = pt(a.x + mid * (b.x - a.x), a.y + mid * (b.y - a.y));
-          leaves = leaves || (lo < hi && outside(m));
-        }
+        bool leaves = leaves_l_shape(a, b, 2);
         bool refused = false;
         try {
           h.insert_segment(a, b, event(0));
@@ -483,4 +393,202 @@ TEST_CASE("regression: a point on two overlapping segments is tagged", "[mesh][d
   VertexId w = h.insert_point(pt(half(7), half(6)), grid); // on neither
   CHECK(h.vertex(w).tags.empty());
   require_conforming(h);
+}
+
+namespace {
+
+Point_2 centroid_of(const HierarchicalTriangulation& h, NodeId n) {
+  auto c = h.corners(n);
+  return pt((P(h, c[0]).x + P(h, c[1]).x + P(h, c[2]).x) / 3, (P(h, c[0]).y + P(h, c[1]).y + P(h, c[2]).y) / 3);
+}
+
+bool in_closed_triangle(const HierarchicalTriangulation& h, NodeId n, const Point_2& p) {
+  auto c = h.corners(n);
+  return sgn(cross(P(h, c[0]), P(h, c[1]), p)) >= 0 && sgn(cross(P(h, c[1]), P(h, c[2]), p)) >= 0 &&
+         sgn(cross(P(h, c[2]), P(h, c[0]), p)) >= 0;
+}
+
+/// The child of n with an edge on segment ab.
+NodeId child_along(const HierarchicalTriangulation& h, NodeId n, const Point_2& a, const Point_2& b) {
+  for (NodeId c : h.children(n)) {
+    auto k = h.corners(c);
+    for (std::size_t i = 0; i < 3; ++i)
+      if (on_closed_segment(a, b, P(h, k[i])) && on_closed_segment(a, b, P(h, k[(i + 1) % 3]))) return c;
+  }
+  FAIL("no child along the segment");
+  return 0;
+}
+
+/// Vertices on segment ab among the corners of the given nodes, as points.
+std::set<std::pair<Rational, Rational>> on_segment(const HierarchicalTriangulation& h, const std::vector<NodeId>& nodes,
+                                                   const Point_2& a, const Point_2& b) {
+  std::set<std::pair<Rational, Rational>> out;
+  for (NodeId n : nodes)
+    for (VertexId v : h.corners(n))
+      if (on_closed_segment(a, b, P(h, v))) out.insert({P(h, v).x, P(h, v).y});
+  return out;
+}
+
+/// The top-level ancestor (a level-0 node) of n.
+NodeId top_of(const HierarchicalTriangulation& h, NodeId n) {
+  while (*h.parent(n) != h.root()) n = *h.parent(n);
+  return n;
+}
+
+} // namespace
+
+TEST_CASE("insertion at a node with subdivided children goes to the levels below it", "[mesh]") {
+  // [0,4]^2: level 0 is split by the diagonal x + y = 4. Subdivide the lower triangle L at its
+  // centroid, then its child C along the diagonal at C's centroid: depth 2 below L.
+  HierarchicalTriangulation h(square(4));
+  NodeId lower = 0, upper = 0;
+  for (NodeId l : h.leaves()) (centroid_of(h, l).x + centroid_of(h, l).y < 4 ? lower : upper) = l;
+  h.insert_point(centroid_of(h, lower), grid, lower);
+  NodeId c = child_along(h, lower, pt(4, 0), pt(0, 4));
+  h.insert_point(centroid_of(h, c), grid, c);
+  REQUIRE(h.depth() == 2);
+  require_conforming(h);
+
+  // A point inside C, inserted at the root: C has only leaf children, so C's CDT is refined (level 2)
+  Point_2 in_c = pt(Rational(2), Rational(3, 2)); // inside C: x + y = 7/2 < 4, near the diagonal
+  REQUIRE(in_closed_triangle(h, c, in_c));
+  VertexId v = h.insert_point(in_c, grid, h.root());
+  for (NodeId l : leaves_at(h, v)) {
+    CHECK(h.level(l) == 2);
+    CHECK(*h.parent(l) == c);
+  }
+  CHECK(h.is_alive(lower));
+  CHECK(h.is_alive(c));
+  CHECK_FALSE(h.is_leaf(c));
+
+  // A point in a leaf sibling S of C, inserted at L: L has a subdivided child, so S is subdivided
+  NodeId s = 0;
+  for (NodeId x : h.children(lower))
+    if (x != c) s = x;
+  REQUIRE(h.is_leaf(s));
+  Point_2 in_s = centroid_of(h, s);
+  VertexId w = h.insert_point(in_s, grid, lower);
+  CHECK_FALSE(h.is_leaf(s));
+  for (NodeId l : leaves_at(h, w)) {
+    CHECK(h.level(l) == 2);
+    CHECK(*h.parent(l) == s);
+  }
+
+  // A point in the upper triangle, at the root: the root has a subdivided child, so the upper
+  // leaf is subdivided (level 1)
+  VertexId u = h.insert_point(pt(3, 3), grid, h.root());
+  for (NodeId l : leaves_at(h, u)) CHECK(h.level(l) == 1);
+  require_conforming(h);
+
+  // A long segment at the root crosses every level; no subdivided node is lost
+  h.insert_segment(pt(0, 1), pt(4, 3), event(1), h.root());
+  require_conforming(h);
+  h.insert_segment(pt(1, 0), pt(1, 4), event(2), h.root());
+  require_conforming(h);
+  CHECK(h.is_alive(lower));
+  CHECK(h.is_alive(c));
+  CHECK(h.is_alive(s));
+  // Segments inserted at an inner node: clipped to its children, refined or subdivided below
+  h.insert_segment(pt(Rational(1, 2), Rational(1, 2)), pt(3, Rational(1, 2)), event(3), lower);
+  require_conforming(h);
+  CHECK_THROWS_AS(h.insert_segment(pt(1, 1), pt(3, 3), event(4), lower), std::invalid_argument); // leaves L
+  CHECK(h.is_alive(c));
+}
+
+TEST_CASE("matching: inserting on a shared edge from either side, same vertices at every level", "[mesh]") {
+  const Point_2 a = pt(0, 4), b = pt(4, 0), m = pt(2, 2); // the diagonal, shared by both sides
+  // Both sides subdivided once (level 1, leaf children only); insert m at one side's node
+  auto run = [&](bool from_lower) {
+    HierarchicalTriangulation h(square(4));
+    NodeId lower = 0, upper = 0;
+    for (NodeId l : h.leaves()) (centroid_of(h, l).x + centroid_of(h, l).y < 4 ? lower : upper) = l;
+    h.insert_point(centroid_of(h, lower), grid, lower);
+    h.insert_point(centroid_of(h, upper), grid, upper);
+    h.insert_point(m, grid, from_lower ? lower : upper);
+    require_conforming(h);
+    // Each side has m on the diagonal at level 1, and only the diagonal's ends at level 0
+    for (int level = 0; level <= h.depth(); ++level) {
+      std::vector<NodeId> lo, up;
+      for (NodeId n : h.nodes_at_level(level)) (top_of(h, n) == lower ? lo : up).push_back(n);
+      std::set<std::pair<Rational, Rational>> expected{{0, 4}, {4, 0}};
+      if (level >= 1) expected.insert({2, 2});
+      CHECK(on_segment(h, lo, a, b) == expected);
+      CHECK(on_segment(h, up, a, b) == expected);
+    }
+    // The diagonal's HEdge is split at m into the halves, used by the level-1 nodes of both sides
+    auto e = h.find_hedge(*h.find_vertex(a), *h.find_vertex(b));
+    REQUIRE(e);
+    CHECK(h.split_points(*e) == std::vector<VertexId>{*h.find_vertex(m)});
+    for (VertexId end : {*h.find_vertex(a), *h.find_vertex(b)}) {
+      auto half_edge = h.find_hedge(end, *h.find_vertex(m));
+      REQUIRE(half_edge);
+      std::set<NodeId> tops;
+      for (NodeId user : h.hedge(*half_edge).users) {
+        CHECK(h.level(user) == 1);
+        tops.insert(top_of(h, user));
+      }
+      CHECK(tops == std::set<NodeId>{lower, upper});
+    }
+    // Every level, as point triples
+    std::vector<std::set<std::array<std::pair<Rational, Rational>, 3>>> levels;
+    for (int level = 0; level <= h.depth(); ++level) {
+      levels.emplace_back();
+      for (NodeId n : h.nodes_at_level(level)) {
+        std::array<std::pair<Rational, Rational>, 3> t;
+        for (std::size_t i = 0; i < 3; ++i) t[i] = {P(h, h.corners(n)[i]).x, P(h, h.corners(n)[i]).y};
+        std::sort(t.begin(), t.end());
+        levels.back().insert(t);
+      }
+    }
+    return levels;
+  };
+  CHECK(run(true) == run(false));
+
+  // Sides at different depths: the lower side two levels deep along the diagonal, the upper one
+  // level; insert q on the diagonal from either side
+  const Point_2 q = pt(1, 3);
+  auto deep_run = [&](bool from_lower) {
+    HierarchicalTriangulation h(square(4));
+    NodeId lower = 0, upper = 0;
+    for (NodeId l : h.leaves()) (centroid_of(h, l).x + centroid_of(h, l).y < 4 ? lower : upper) = l;
+    h.insert_point(centroid_of(h, lower), grid, lower);
+    NodeId deep = child_along(h, lower, a, b);
+    h.insert_point(centroid_of(h, deep), grid, deep);
+    h.insert_point(centroid_of(h, upper), grid, upper);
+    NodeId shallow = child_along(h, upper, a, b);
+    REQUIRE(h.is_leaf(shallow));
+    h.insert_point(q, grid, from_lower ? deep : shallow);
+    require_conforming(h);
+    // The leaves on either side hold the same vertices on the diagonal: its ends and q
+    std::vector<NodeId> lo, up;
+    for (NodeId l : h.leaves()) (top_of(h, l) == lower ? lo : up).push_back(l);
+    std::set<std::pair<Rational, Rational>> expected{{0, 4}, {1, 3}, {4, 0}};
+    CHECK(on_segment(h, lo, a, b) == expected);
+    CHECK(on_segment(h, up, a, b) == expected);
+    auto e = h.find_hedge(*h.find_vertex(a), *h.find_vertex(b));
+    REQUIRE(e);
+    CHECK(h.split_points(*e) == std::vector<VertexId>{*h.find_vertex(q)});
+    std::set<std::pair<Rational, Rational>> pts;
+    for (VertexId v = 0; v < h.vertex_count(); ++v) pts.insert({P(h, v).x, P(h, v).y});
+    return pts;
+  };
+  CHECK(deep_run(true) == deep_run(false));
+}
+
+TEST_CASE("locate finds the leaves holding a point, through the levels", "[mesh]") {
+  HierarchicalTriangulation h(l_shape());
+  for (int i = 1; i < 8; ++i) h.insert_point(pt(half(i), 1), grid);
+  NodeId l = h.leaves()[3];
+  h.insert_point(centroid_of(h, l), {ProvenanceKind::maximum, {}}, l);
+  h.insert_segment(pt(0, 3), pt(3, 0), event(1));
+  require_conforming(h);
+  for (int x = 0; x <= 8; ++x) {
+    for (int y = 0; y <= 8; ++y) {
+      Point_2 p = pt(half(x), half(y));
+      std::vector<NodeId> brute;
+      for (NodeId leaf : h.leaves())
+        if (in_closed_triangle(h, leaf, p)) brute.push_back(leaf);
+      CHECK(h.locate(p) == brute);
+    }
+  }
 }

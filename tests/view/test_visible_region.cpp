@@ -6,17 +6,18 @@
 #include "penumbra/view/visible_region.hpp"
 
 #include "support/generators.hpp"
+#include "view/sampling.hpp"
 #include "support/run.hpp"
 #include "support/scene_text.hpp"
 
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
 
-#include <random>
 #include <sstream>
 
 using namespace penumbra;
 using namespace penumbra::test;
+using namespace penumbra::view_checks;
 
 namespace {
 
@@ -43,93 +44,6 @@ const RegionVertex* vertex_at(const VisibleRegion& r, const Point_3& p) {
     for (const RegionVertex& v : loop)
       if (v.point == p) return &v;
   return nullptr;
-}
-
-std::string describe(const VisibleRegion& r) {
-  std::ostringstream os;
-  os << r.loops.size() << " loops\n";
-  for (const auto& loop : r.loops) {
-    for (const RegionVertex& v : loop) {
-      os << "  " << to_string(v.point) << ' ' << to_string(v.kind);
-      for (const ViewGenerator& g : v.generators) os << ' ' << to_string(g.kind) << '(' << g.polygon << ',' << g.index << ')';
-      os << '\n';
-    }
-    os << "  --\n";
-  }
-  return os.str();
-}
-
-/// Whether q (on the source's plane, whose normal's dominant axis is `axis`) is visible in the
-/// region: inside an odd number of loops (outer boundaries contain their holes). nullopt if q is on
-/// a loop's boundary.
-std::optional<bool> region_contains(const VisibleRegion& r, int axis, const Point_3& q3) {
-  int inside = 0;
-  Point_2 q = project(q3, axis, false);
-  for (const std::vector<Point_3>& loop : r.point_loops()) {
-    std::vector<Point_2> flat;
-    for (const Point_3& p : loop) flat.push_back(project(p, axis, false));
-    BoundedSide side = bounded_side(flat, q);
-    if (side == BoundedSide::on_boundary) return std::nullopt;
-    inside += side == BoundedSide::inside;
-  }
-  return inside % 2 == 1;
-}
-
-/// Independent occlusion test: does the open segment (p, s) meet triangle t? It meets t's plane
-/// only if p and s are strictly on opposite sides (an end in the plane, or the segment in it, is no
-/// block). nullopt when the line grazes an edge or vertex of t: the measure-zero cases the
-/// regularized region does not decide.
-std::optional<bool> segment_hits_triangle(const Point_3& p, const Point_3& s, const std::array<Point_3, 3>& t) {
-  Sign sp = orientation(t[0], t[1], t[2], p), ss = orientation(t[0], t[1], t[2], s);
-  if (sp == Sign::zero || ss == Sign::zero || sp == ss) return false;
-  Sign a = orientation(p, s, t[0], t[1]), b = orientation(p, s, t[1], t[2]), c = orientation(p, s, t[2], t[0]);
-  if (a == Sign::zero || b == Sign::zero || c == Sign::zero) return std::nullopt;
-  return a == b && b == c;
-}
-
-/// Compare a region with exact point sampling on the source: each sample's visibility by
-/// segment-triangle tests against every other polygon's fan triangles (scene polygons here are
-/// convex) must match membership in the region.
-struct SamplingCheck {
-  int decided = 0;
-  int mismatches = 0;
-  std::string first_mismatch;
-};
-
-SamplingCheck check_by_sampling(const Scene& scene, const VisibleRegion& r, int samples, unsigned seed) {
-  const Polygon& src = scene.polygons[static_cast<std::size_t>(r.source)];
-  std::vector<Point_3> s3 = scene.points_of(src);
-  std::mt19937 rng(seed);
-  std::uniform_int_distribution<int> unit(1, 1023);
-  SamplingCheck out;
-  for (int k = 0; k < samples; ++k) {
-    // A point of the source's quad: bilinear in exact dyadic weights (all test sources are parallelograms)
-    Rational u(unit(rng), 1024), v(unit(rng), 1024);
-    Point_3 s = s3[0] + u * (s3[1] - s3[0]) + v * (s3[3] - s3[0]);
-    std::optional<bool> blocked = false;
-    for (std::size_t b = 0; b < scene.polygons.size() && blocked && !*blocked; ++b) {
-      if (static_cast<int>(b) == r.source) continue;
-      std::vector<Point_3> pts = scene.points_of(scene.polygons[b]);
-      for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
-        std::optional<bool> hit = segment_hits_triangle(r.viewpoint, s, {pts[0], pts[i], pts[i + 1]});
-        if (!hit) {
-          blocked = std::nullopt;
-          break;
-        }
-        if (*hit) {
-          blocked = true;
-          break;
-        }
-      }
-    }
-    std::optional<bool> visible = region_contains(r, dominant_axis(src.normal), s);
-    if (!blocked || !visible) continue;
-    ++out.decided;
-    if (*visible == *blocked && out.mismatches++ == 0)
-      out.first_mismatch = "sample " + to_string(s) + (*blocked ? " is blocked" : " is not blocked") +
-                           " but the region says otherwise\n" + describe(r);
-  }
-  return out;
 }
 
 } // namespace
@@ -317,7 +231,10 @@ TEST_CASE("regions agree with exact occlusion for random lattice blockers", "[vi
     }
     LoadResult lr = load_text(obj);
     RC_PRE(lr.scene.has_value());
+    // mpq_class(k, 4) is not in lowest terms, and GMP's arithmetic requires it: canonicalize
     Point_3 p{Rational(*rc::gen::inRange(-4, 5), 4), Rational(*rc::gen::inRange(-4, 5), 4), 0};
+    p.x.canonicalize();
+    p.y.canonicalize();
     VisibleRegion r = ExactViewer(*lr.scene).visible_region(0, p);
     RC_ASSERT(r.is_valid(&std::cerr));
     SamplingCheck c = check_by_sampling(*lr.scene, r, 60, 11);

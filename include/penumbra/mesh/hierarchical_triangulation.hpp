@@ -8,11 +8,28 @@
 //         ...
 //
 // Vertices are shared between levels: one exact point is one VertexId in the hierarchy's vertex
-// table. Matching (Fig. 4): after every insertion the leaves are conforming, i.e. no vertex of the
-// hierarchy lies inside an edge of a leaf, so every leaf edge is on the polygon boundary or shared
-// by exactly two leaves. This is kept by propagating every point that splits an edge to each leaf
-// having that edge on its boundary (a fixpoint over the new vertices), not by explicit HEdge
-// objects.
+// table.
+//
+// Matching and anchoring (Fig. 4) go through HEdges. An HEdge is one segment between two vertices,
+// shared by every node edge on that segment at every level (and by the two sides of it). When a
+// node's CDT puts a vertex inside an edge of the node, the HEdge of that edge is split into
+// sub-HEdges, ordered along it; a split HEdge thus records every vertex on its segment. Anchoring
+// is then: every leaf that uses a split HEdge receives the split points (by the placement rule
+// below), until no leaf edge is split. So after every insertion the leaves are conforming: every
+// leaf edge is on the polygon boundary or shared by exactly two leaves.
+//
+//   before: leaf L and node N share HEdge ab     after: N's CDT put p inside ab, so ab has the
+//           N subdivided, p not yet inserted          sub-HEdges ap, pb; anchoring inserts p in L
+//        a                                             a
+//        |                                             |
+//     L  |  N                                       L  p  N      (L: subdivided, or its parent
+//        |                                          ...|...       refined, by the placement rule)
+//        b                                             b
+//
+// Placement rule: an insertion at a node whose children are all leaves (or at a leaf) goes into that
+// node's CDT (a leaf gets its own CDT: a new level); at a node with a subdivided child it is split
+// among the children it meets, recursively. So no subdivided node ever loses its subtree, and a
+// point or segment inserted at any level reaches every level below it that holds its position.
 // CGAL stays in src/mesh/hierarchical_triangulation.cpp (pimpl).
 
 #include "penumbra/exact/degeneracy.hpp"
@@ -29,6 +46,7 @@ namespace penumbra {
 
 using VertexId = std::uint32_t;
 using NodeId = std::uint32_t;
+using HEdgeId = std::uint32_t;
 
 /// Where a mesh vertex comes from (DESIGN.md sec. 4, paper sec. 5.3).
 enum class ProvenanceKind : std::uint8_t {
@@ -57,6 +75,13 @@ struct MeshConstraint {
   Provenance provenance;
 };
 
+/// One segment of the hierarchy (paper sec. 3.1, Fig. 4), shared across levels and sides.
+struct HEdge {
+  VertexId a = 0, b = 0;     ///< a < b
+  std::vector<HEdgeId> sub;  ///< empty, or the sub-HEdges tiling ab in order from a to b
+  std::vector<NodeId> users; ///< live nodes having ab as an edge (the root for polygon edges)
+};
+
 class HierarchicalTriangulation {
 public:
   /// The level-0 CDT of a simple polygon (either orientation), boundary constrained.
@@ -66,30 +91,31 @@ public:
   HierarchicalTriangulation(HierarchicalTriangulation&&) noexcept;
   HierarchicalTriangulation& operator=(HierarchicalTriangulation&&) noexcept;
 
-  /// Insert p at the leaves containing it: into the CDT of a leaf's parent when all the parent's
-  /// children are leaves (the level is refined), else into a new child CDT of the leaf (a new
-  /// level). Then matching. Returns p's vertex (an existing one if p is already a vertex; its
-  /// provenance is then kept).
+  /// Insert p into the hierarchy (at the root, by the placement rule), then anchor. Returns p's
+  /// vertex (an existing one if p is already a vertex; its provenance is then kept).
   /// Degenerate: a new vertex on two inserted segments is tagged coincident_discontinuities.
   /// Throws std::invalid_argument if p is outside the polygon.
-  /// Exact. Cost: O(leaves) to locate, plus the matching fixpoint.
+  /// Exact. Cost: one CGAL locate per level crossed, the CDT insertion, a pass over the faces of
+  /// the CDT it refines, and anchoring along the split HEdges; O(constraints) for the tag.
   VertexId insert_point(const Point_2& p, Provenance provenance);
 
-  /// Insert p in the CDT of node `at`: a leaf is subdivided (new level); a node with only leaf
-  /// children has its CDT refined. Throws std::invalid_argument if p is not in at's closed
-  /// triangle, if `at` is not a live node, or if `at` has a subdivided child.
+  /// Insert p at node `at` (by the placement rule: a leaf is subdivided, a node with only leaf
+  /// children has its CDT refined, a node with a subdivided child passes p to the children holding
+  /// it), then anchor. Throws std::invalid_argument if `at` is not a live node or p is not in its
+  /// closed triangle (the polygon for the root).
   VertexId insert_point(const Point_2& p, Provenance provenance, NodeId at);
 
-  /// Insert the constrained segment ab at the leaves it crosses (same placement rule as
-  /// insert_point), clipped exactly to each leaf; crossings with other constraints become vertices.
-  /// Crossing, overlapping, ending on edges or vertices are all accepted.
+  /// Insert the constrained segment ab into the hierarchy (at the root, by the placement rule:
+  /// clipped exactly to each child it crosses where a child is subdivided); crossings with other
+  /// constraints become vertices. Crossing, overlapping, ending on edges or vertices are accepted.
   /// Degenerate: a vertex on ab that existed before, or that lies on another inserted segment, is
   /// tagged coincident_discontinuities.
   /// Throws std::invalid_argument if a == b or if ab leaves the polygon.
+  /// Exact. Cost: the CDT insertions and, for tagging, O(vertices * constraints).
   void insert_segment(const Point_2& a, const Point_2& b, Provenance provenance);
 
-  /// Insert ab in the CDT of node `at` (rule as for insert_point with `at`); ab must lie in at's
-  /// closed triangle.
+  /// Insert ab at node `at` (placement rule as for insert_point with `at`); ab must lie in at's
+  /// closed triangle (in the polygon for the root).
   void insert_segment(const Point_2& a, const Point_2& b, Provenance provenance, NodeId at);
 
   // Vertices
@@ -109,6 +135,7 @@ public:
   /// 0 for the faces of the polygon's CDT, +1 per subdivision; -1 for the root.
   int level(NodeId n) const;
   std::optional<NodeId> parent(NodeId n) const;
+  /// By increasing id. A refined node keeps the ids of the children its refinement left unchanged.
   const std::vector<NodeId>& children(NodeId n) const;
   /// Counter-clockwise corners of a triangle node (precondition: n is not the root).
   const std::array<VertexId, 3>& corners(NodeId n) const;
@@ -117,10 +144,26 @@ public:
   /// Live triangle nodes at a level.
   std::vector<NodeId> nodes_at_level(int level) const;
   int depth() const; ///< the deepest level holding a node
+  /// Live leaves whose closed triangle contains p, by increasing id (empty if p is outside).
+  /// Cost: one CGAL locate per level.
+  std::vector<NodeId> locate(const Point_2& p) const;
+
+  // HEdges (matching, Fig. 4)
+  /// HEdges in use. An HEdge nothing refers to any more (no user, not split, not a sub-HEdge: a
+  /// CDT edge flipped or split away) is recycled, so an HEdgeId is stable only while it is used.
+  std::size_t hedge_count() const;
+  const HEdge& hedge(HEdgeId e) const;
+  /// The HEdge of edge k of triangle node n, from corner k to corner k + 1.
+  HEdgeId edge(NodeId n, std::size_t k) const;
+  std::optional<HEdgeId> find_hedge(VertexId u, VertexId w) const;
+  /// The vertices strictly inside e, in order from e.a to e.b (the ends of its finest sub-HEdges).
+  std::vector<VertexId> split_points(HEdgeId e) const;
 
   /// Structural checks: each subdivided node is tiled by its children (exact areas), the leaves
   /// tile the polygon, no vertex lies inside a leaf edge, every leaf edge is on the boundary or
-  /// shared by exactly two leaves, every constraint is a union of leaf edges.
+  /// shared by exactly two leaves, every constraint is a union of leaf edges, every vertex is a
+  /// corner of a leaf; HEdges: each node edge's HEdge has its ends and lists it as a user, sub-HEdges
+  /// tile their HEdge along its line, no leaf edge's HEdge is split.
   /// Cost: O(vertices * leaves).
   bool is_valid(std::ostream* why = nullptr) const;
 

@@ -1,0 +1,74 @@
+// Fuzz target: the exact visible region of a source from a point (penumbra/view, paper sec. 4.2.1).
+// The bytes choose a viewpoint and up to six blocker triangles on a quarter-unit lattice between the
+// receiver plane z = 0 and the source, the square [-1, 1]² at z = 4 facing down. Lattice
+// coordinates make the degenerate cases common: blocker vertices aligned with the viewpoint and a
+// source vertex, blocker edges collinear in projection, blockers touching the pyramid, lying in the
+// source's plane (z = 4) or containing the viewpoint (z = 0). Checked:
+//   - VisibleRegion::is_valid (every vertex on the source plane, generators, loop sizes);
+//   - the region's exact vector area points along the source's normal and is at most the source's;
+//   - unoccluded means exactly the source; no blocker means unoccluded;
+//   - exact point sampling (tests/view/sampling.hpp): each decided dyadic sample of the source is
+//     visible (no segment-triangle hit, exact orientations) iff the region contains it.
+#include "fuzz_support.hpp"
+
+#include "../tests/view/sampling.hpp"
+#include "penumbra/scene/obj_loader.hpp"
+
+#include <optional>
+#include <string>
+
+using namespace penumbra;
+using namespace penumbra::view_checks;
+using fuzz::Bytes;
+
+namespace {
+
+/// A lattice coordinate k/4 for k in [-8, 7], in lowest terms.
+Rational quarter(std::uint8_t b) {
+  Rational q(static_cast<int>(b & 15) - 8, 4);
+  q.canonicalize();
+  return q;
+}
+
+std::string coords(const Point_3& p) { return to_string(p.x) + " " + to_string(p.y) + " " + to_string(p.z); }
+
+} // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  Bytes in(data, size);
+  Point_3 p{quarter(in.u8()), quarter(in.u8()), 0};
+  unsigned seed = in.u8();
+  std::string obj = "newmtl light\nKe 1 1 1\nnewmtl white\nKd 0.5 0.5 0.5\n";
+  std::string scene = "mtllib m.mtl\no light\nusemtl light\nv -1 -1 4\nv 1 -1 4\nv 1 1 4\nv -1 1 4\nf -1 -2 -3 -4\n";
+  int blockers = 0;
+  while (!in.empty() && blockers < 6) {
+    std::array<Point_3, 3> t;
+    for (Point_3& v : t) {
+      std::uint8_t x = in.u8(), y = in.u8(), z = in.u8();
+      v = {quarter(x), quarter(y), Rational(z % 5)}; // heights 0 (receiver plane) to 4 (source plane)
+    }
+    if (collinear(t[0], t[1], t[2])) continue;
+    scene += "o t" + std::to_string(blockers) + "\nusemtl white\nv " + coords(t[0]) + "\nv " + coords(t[1]) + "\nv " +
+             coords(t[2]) + "\nf -3 -2 -1\n";
+    ++blockers;
+  }
+  LoadResult lr = load_obj_text(scene, "view.obj", [&](const std::string& name) -> std::optional<std::string> {
+    if (name == "m.mtl") return obj;
+    return std::nullopt;
+  });
+  FUZZ_CHECK_MSG(lr.scene.has_value(), "the generated scene does not load:\n" + scene);
+  const Scene& s = *lr.scene;
+  const Polygon& src = s.polygons[0];
+  VisibleRegion r = ExactViewer(s).visible_region(0, p);
+  std::ostringstream why;
+  FUZZ_CHECK_MSG(r.is_valid(&why), why.str() + "\n" + scene);
+  Vector_3 va = r.vector_area_2x();
+  FUZZ_CHECK(cross(va, src.normal) == (Vector_3{0, 0, 0}));
+  Rational along = dot(va, src.normal), full = dot(src.normal, src.normal);
+  FUZZ_CHECK_MSG(sgn(along) >= 0 && along <= full, describe(r) + scene);
+  if (r.unoccluded) FUZZ_CHECK_MSG(va == src.normal, describe(r) + scene);
+  if (blockers == 0) FUZZ_CHECK(r.unoccluded);
+  SamplingCheck c = check_by_sampling(s, r, 24, seed);
+  FUZZ_CHECK_MSG(c.mismatches == 0, c.first_mismatch + scene);
+  return 0;
+}

@@ -1,0 +1,77 @@
+#pragma once
+// The maximal free segment along a candidate stabbing line (paper sec. 2: "the nodes are determined
+// with a ray-casting operation"; sec. 2.2: grazing contacts detected by a modified point-in-polygon
+// test). Exact: every face the BVH proposes is decided by exact plane and point-in-polygon signs.
+
+#include "penumbra/skeleton/internal/exact3.hpp"
+#include "penumbra/skeleton/skeleton_scene.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace penumbra {
+
+/// The line p + t·d, t real, with coordinates in N (Rational or QuadraticNumber).
+template <class N>
+struct TraceLine {
+  typename internal::Exact3<N>::Point p;
+  typename internal::Exact3<N>::Vector d; ///< never zero
+};
+
+/// What the line meets along the free segment through its generators.
+template <class N>
+struct TraceResult {
+  /// A face is crossed at an interior point, or the sheet is crossed at a vertex or an edge, at a
+  /// parameter of the closed generator span [span_lo, span_hi]: the generators do not see each other.
+  bool blocked = false;
+  /// Ends of the maximal free segment containing the span (nullopt: it runs to infinity).
+  std::optional<N> lo, hi;
+  /// The polygon hit at each end, -1 for null (at infinity). Where several polygons are hit at the
+  /// same point (a crossing at an edge or vertex), the smallest index.
+  int extremity_lo = -1, extremity_hi = -1;
+  /// Tangent contacts strictly inside the free segment: vertices the line passes through; edges it
+  /// meets at an interior point, not lying in the plane of one of their faces (those are part of a
+  /// face-plane constraint and listed only as in_plane_edges); faces whose plane holds the line and
+  /// that the line meets inside the free segment. All sorted.
+  std::vector<int> vertices, edges, in_plane_edges, plane_faces;
+  /// Parameters of `vertices` and `edges` contacts (same order).
+  std::vector<N> vertex_t, edge_t;
+  /// Some vertex contact is tangent only as a limit (grazing).
+  bool grazing_vertex = false;
+};
+
+/// Trace the line through the scene and find the free segment containing [span_lo, span_hi].
+/// Faces whose plane holds the line never block (grazing, paper sec. 2.2); faces crossed at an
+/// interior point block; contacts with a vertex or edge block iff the sheet is crossed there
+/// (tangency.hpp). With use_bvh the faces tested are those faces_near_line() proposes, otherwise
+/// all (the independent reference in tests).
+/// Precondition: span_lo <= span_hi; `ref0`, `ref1` are two points of the line (doubles) well
+/// apart, used only to query the BVH. Cost: O(log F + k) candidate faces, each O(its vertices).
+template <class N>
+TraceResult<N> trace_line(const SkeletonScene& scene, const TraceLine<N>& line, const N& span_lo, const N& span_hi,
+                          const std::array<double, 3>& ref0, const std::array<double, 3>& ref1, bool use_bvh);
+
+extern template TraceResult<Rational> trace_line(const SkeletonScene&, const TraceLine<Rational>&, const Rational&,
+                                                 const Rational&, const std::array<double, 3>&,
+                                                 const std::array<double, 3>&, bool);
+extern template TraceResult<QuadraticNumber> trace_line(const SkeletonScene&, const TraceLine<QuadraticNumber>&,
+                                                        const QuadraticNumber&, const QuadraticNumber&,
+                                                        const std::array<double, 3>&, const std::array<double, 3>&,
+                                                        bool);
+
+} // namespace penumbra
+
+namespace penumbra {
+
+/// For a line lying in the plane of face f: the smallest and largest parameter of its common points
+/// with the closed face (the hull of the contact; exact for convex faces), or nullopt if it misses.
+/// Precondition: the line lies in the face's plane. Exact.
+template <class N>
+std::optional<std::pair<N, N>> in_plane_extent(const SkeletonScene& scene, int f, const TraceLine<N>& line);
+
+extern template std::optional<std::pair<Rational, Rational>> in_plane_extent(const SkeletonScene&, int,
+                                                                             const TraceLine<Rational>&);
+extern template std::optional<std::pair<QuadraticNumber, QuadraticNumber>>
+in_plane_extent(const SkeletonScene&, int, const TraceLine<QuadraticNumber>&);
+
+} // namespace penumbra

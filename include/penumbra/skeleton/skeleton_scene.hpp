@@ -1,0 +1,105 @@
+#pragma once
+// The scene as the Visibility Skeleton sees it (paper sec. 2): vertices with their fans of faces,
+// edges with their one or two (or more) adjacent faces, faces with their exact planes, and a BVH
+// to find the faces a line may meet. Built from a Scene and its Adjacency; edges of different
+// objects with the same end points are one skeleton edge (a touching contact).
+
+#include "penumbra/exact/point.hpp"
+#include "penumbra/scene/adjacency.hpp"
+#include "penumbra/scene/scene.hpp"
+
+#include <array>
+#include <memory>
+#include <ostream>
+#include <vector>
+
+namespace penumbra {
+
+/// Faces around a vertex connected through edges at that vertex (a disk or part of one).
+struct VertexFan {
+  std::vector<int> faces; ///< polygon indices, sorted
+  /// Every edge at the vertex of these faces has exactly two faces: the fan is a closed sheet around
+  /// the vertex, which a line through the vertex can cross. Open fans never separate.
+  bool closed = false;
+  /// Closed and all faces coplanar: the sheet is a plane through the vertex.
+  bool flat = false;
+  /// Closed and every face plane has all the fan's edge directions on one closed side: the sheet is
+  /// the boundary of a convex cone K, and inner_side[i] is the side of face i's plane holding K.
+  bool convex = false;
+  std::vector<int> inner_side;           ///< per face of `faces`: +1 or -1 (convex fans only)
+  std::vector<Vector_3> edge_directions; ///< directions of the fan's edges away from the vertex
+};
+
+struct SkeletonVertex {
+  int faces_total = 0;         ///< number of polygons with this vertex
+  std::vector<int> faces;      ///< polygon indices, sorted
+  std::vector<int> edges;      ///< skeleton edge indices, sorted
+  std::vector<VertexFan> fans; ///< a partition of `faces`
+  bool touching = false;       ///< faces of two or more objects meet here
+};
+
+struct SkeletonEdge {
+  int v0 = 0, v1 = 0;     ///< scene vertex indices, v0 < v1
+  std::vector<int> faces; ///< polygon indices, sorted (one for a boundary edge of a thin polygon)
+  bool touching = false;  ///< merged from edges of two or more objects
+};
+
+struct SkeletonFace {
+  std::vector<int> vertices; ///< scene vertex indices, counter-clockwise about `normal`
+  std::vector<int> edges;    ///< skeleton edge of side i (vertices[i] -> vertices[i+1])
+  Vector_3 normal;           ///< exact Newell normal
+  Point_3 origin;            ///< a point of the plane (its first vertex)
+  int axis = 2;              ///< dominant axis of the normal: dropping it projects one-to-one
+};
+
+/// Axis-aligned double box, rounded outward (conservative).
+struct LineBox {
+  std::array<double, 3> lo{}, hi{};
+};
+
+class SkeletonScene {
+public:
+  /// Build from a valid scene and its adjacency. Cost: O(polygon vertices · log) plus O(V·F) for
+  /// vertices lying in face planes.
+  SkeletonScene(const Scene& scene, const Adjacency& adjacency);
+  ~SkeletonScene();
+  SkeletonScene(SkeletonScene&&) noexcept;
+  SkeletonScene& operator=(SkeletonScene&&) noexcept;
+
+  const Scene& scene() const { return *m_scene; }
+  const Point_3& point(int v) const { return m_scene->vertices[static_cast<std::size_t>(v)]; }
+  const std::vector<SkeletonVertex>& vertices() const { return m_vertices; }
+  const std::vector<SkeletonEdge>& edges() const { return m_edges; }
+  const std::vector<SkeletonFace>& faces() const { return m_faces; }
+  /// Scene vertices lying exactly in the plane of face f (its own and coplanar others), sorted.
+  const std::vector<int>& vertices_in_plane(int f) const { return m_in_plane[static_cast<std::size_t>(f)]; }
+  /// The skeleton edge joining scene vertices a and b, or -1.
+  int edge_between(int a, int b) const;
+
+  /// Faces whose box (inflated by a margin far above the rounding of the query) the line
+  /// p + t·d, t real, may meet. A superset of the faces the exact line meets, in increasing order.
+  /// Precondition: d is not zero; p is within the scene's extent of the scene.
+  std::vector<int> faces_near_line(const std::array<double, 3>& p, const std::array<double, 3>& d) const;
+  /// The margin boxes are inflated by for faces_near_line(): 1e-7 of the extent plus 1e-12 of the
+  /// largest coordinate magnitude. Reference points must be accurate well within it.
+  double line_margin() const;
+  /// Diagonal of the scene's bounding box (double, for margins and reference points).
+  double extent() const { return m_extent; }
+  std::array<double, 3> centre() const { return m_centre; }
+
+  /// Invariants: edges sorted and unique, every face side names its edge, fans partition faces.
+  bool is_valid(std::ostream* why = nullptr) const;
+
+private:
+  struct Bvh;
+  const Scene* m_scene = nullptr;
+  std::vector<SkeletonVertex> m_vertices;
+  std::vector<SkeletonEdge> m_edges;
+  std::vector<SkeletonFace> m_faces;
+  std::vector<std::vector<int>> m_in_plane;
+  std::unique_ptr<Bvh> m_bvh;
+  double m_extent = 1;
+  std::array<double, 3> m_centre{};
+};
+
+} // namespace penumbra

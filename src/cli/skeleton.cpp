@@ -1,0 +1,78 @@
+// penumbra skeleton SCENE [--json] [--check]: the nodes of the Visibility Skeleton (issue 6, item 2):
+// counts by node type and by degeneracy tag, bytes and seconds. Arcs and the checker come later.
+#include "commands.hpp"
+
+#include "penumbra/scene/adjacency.hpp"
+#include "penumbra/scene/obj_loader.hpp"
+#include "penumbra/skeleton/node_finder.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <iostream>
+
+namespace penumbra::cli {
+
+namespace {
+
+struct SkeletonOptions {
+  std::string scene;
+  bool json = false, check = false;
+};
+
+int run_skeleton(const SkeletonOptions& o) {
+  if (o.check) return not_built("skeleton --check", "issue 6, item 5: the consistency checker needs the arcs");
+  auto t0 = std::chrono::steady_clock::now();
+  Scene scene = load_scene(o.scene);
+  Adjacency adjacency = Adjacency::build(scene);
+  auto t1 = std::chrono::steady_clock::now();
+  SkeletonScene sk(scene, adjacency);
+  SkeletonNodes nodes = SkeletonNodes::find(sk);
+  auto t2 = std::chrono::steady_clock::now();
+  double load = std::chrono::duration<double>(t1 - t0).count(), build = std::chrono::duration<double>(t2 - t1).count();
+
+  const NodeCounts& c = nodes.counts();
+  nlohmann::ordered_json types = nlohmann::ordered_json::object(), tags = nlohmann::ordered_json::object();
+  for (NodeType t : all_node_types) types[std::string(to_string(t))] = c[t];
+  for (Degeneracy d : DegeneracyCounts::all()) tags[std::string(to_string(d))] = c.by_tag[d];
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["scene"] = o.scene;
+    j["polygons"] = scene.polygons.size();
+    j["vertices"] = sk.vertices().size();
+    j["edges"] = sk.edges().size();
+    j["nodes"] = {{"total", c.total()}, {"by_type", types}};
+    j["arcs"] = nullptr; // not built yet (issue 6, item 2, next step)
+    j["degeneracies"] = tags;
+    j["e4_infinite_families"] = c.e4_infinite_families;
+    j["bytes"] = nodes.bytes();
+    const std::array<double, 4>& ph = nodes.phase_seconds();
+    j["seconds"] = {{"load", load}, {"nodes", build}, {"vv", ph[0]}, {"face", ph[1]}, {"vee", ph[2]}, {"e4", ph[3]}};
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  } else {
+    std::cout << "penumbra skeleton: " << o.scene << '\n';
+    std::cout << "  polygons " << scene.polygons.size() << ", vertices " << sk.vertices().size() << ", edges "
+              << sk.edges().size() << '\n';
+    std::cout << "  nodes    " << c.total() << ':';
+    for (NodeType t : all_node_types) std::cout << ' ' << to_string(t) << ' ' << c[t];
+    std::cout << "\n  arcs     not built yet\n  degeneracies:";
+    for (Degeneracy d : DegeneracyCounts::all())
+      if (c.by_tag[d] > 0) std::cout << ' ' << to_string(d) << ' ' << c.by_tag[d];
+    std::cout << "\n  E4 families with infinitely many lines " << c.e4_infinite_families << '\n';
+    std::cout << "  bytes    " << nodes.bytes() << "\n  seconds  " << build << " (load " << load << ")\n";
+  }
+  return ok;
+}
+
+} // namespace
+
+void register_skeleton(CLI::App& app, Outcome& outcome) {
+  static SkeletonOptions options;
+  auto* cmd = app.add_subcommand("skeleton", "Build the Visibility Skeleton; counts nodes, arcs, degeneracies");
+  cmd->add_option("SCENE", options.scene, "OBJ scene file")->required();
+  cmd->add_flag("--json", options.json, "Machine-readable output");
+  cmd->add_flag("--check", options.check, "Run the consistency checker (exit 3 on a violation; not built yet)");
+  cmd->callback([&outcome] { outcome.code = run_skeleton(options); });
+}
+
+} // namespace penumbra::cli

@@ -1,0 +1,251 @@
+#include "penumbra/skeleton/line_trace.hpp"
+
+#include "penumbra/skeleton/tangency.hpp"
+
+#include <algorithm>
+#include <map>
+#include <type_traits>
+
+namespace penumbra {
+
+namespace {
+
+using internal::Exact3;
+using internal::sign_int;
+
+template <class N>
+int compare_n(const N& a, const N& b) {
+  return sign_int(N(a - b));
+}
+
+/// Where a point of a face's plane lies relative to the face (2D, dropping the dominant axis).
+struct Location {
+  enum class Kind { outside, inside, on_vertex, on_edge } kind = Kind::outside;
+  int index = 0; ///< the vertex or side (vertices[index] -> vertices[index+1]) of the face
+};
+
+template <class P>
+Location locate_in_face(const SkeletonScene& s, const SkeletonFace& face, const P& x) {
+  using N = std::decay_t<decltype(x.x)>;
+  using L = Exact3<N>;
+  int u = (face.axis + 1) % 3, w = (face.axis + 2) % 3;
+  const N &xu = L::coord(x, u), &xw = L::coord(x, w);
+  std::size_t n = face.vertices.size();
+  int winding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point_3 &a3 = s.point(face.vertices[i]), &b3 = s.point(face.vertices[(i + 1) % n]);
+    const Rational &au = Exact3<Rational>::coord(a3, u), &aw = Exact3<Rational>::coord(a3, w);
+    const Rational &bu = Exact3<Rational>::coord(b3, u), &bw = Exact3<Rational>::coord(b3, w);
+    Rational du = bu - au, dw = bw - aw;
+    // Orientation of x relative to a -> b
+    int o = sign_int(N(N(du) * (xw - N(aw)) - N(dw) * (xu - N(au))));
+    int ya = compare_n(N(aw), xw), yb = compare_n(N(bw), xw);
+    if (o == 0) {
+      int xa = compare_n(N(au), xu), xb = compare_n(N(bu), xu);
+      if (xa == 0 && ya == 0) return {Location::Kind::on_vertex, static_cast<int>(i)};
+      if (xb == 0 && yb == 0) return {Location::Kind::on_vertex, static_cast<int>((i + 1) % n)};
+      if (xa * xb <= 0 && ya * yb <= 0) return {Location::Kind::on_edge, static_cast<int>(i)};
+    }
+    // Winding number with half-open edges
+    if (ya <= 0) {
+      if (yb > 0 && o > 0) ++winding;
+    } else if (yb <= 0 && o < 0) {
+      --winding;
+    }
+  }
+  return {winding != 0 ? Location::Kind::inside : Location::Kind::outside, 0};
+}
+
+template <class N>
+struct Event {
+  N t;
+  int polygon; ///< for blocks: the polygon hit
+};
+
+/// A line in face f's plane: its vertices on the line and the sides it crosses at an interior
+/// point, with their parameters; the hull of the parameters.
+template <class N>
+std::optional<std::pair<N, N>> collect_in_plane(const SkeletonScene& s, int f, const TraceLine<N>& line,
+                                                std::map<int, N>& vertices, std::map<int, N>& sides) {
+  using L = Exact3<N>;
+  const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
+  auto nrm = L::lift_vector(face.normal);
+  N dd_len = dot(line.d, line.d);
+  auto param_of = [&](const typename L::Point& x) { return N(dot(x - line.p, line.d) / dd_len); };
+  std::size_t n = face.vertices.size();
+  std::vector<N> ts;
+  std::vector<int> side(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    typename L::Point q = L::lift_point(s.point(face.vertices[i]));
+    side[i] = sign_int(dot(cross(line.d, q - line.p), nrm));
+    if (side[i] == 0) {
+      N t = param_of(q);
+      vertices.emplace(face.vertices[i], t);
+      ts.push_back(t);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    int a = side[i], b = side[(i + 1) % n];
+    if (a * b >= 0) continue;
+    typename L::Point qa = L::lift_point(s.point(face.vertices[i])),
+                      qb = L::lift_point(s.point(face.vertices[(i + 1) % n]));
+    N sa = dot(cross(line.d, qa - line.p), nrm), sb = dot(cross(line.d, qb - line.p), nrm);
+    typename L::Point x = qa + N(sa / N(sa - sb)) * (qb - qa);
+    N t = param_of(x);
+    sides.emplace(face.edges[i], t);
+    ts.push_back(t);
+  }
+  if (ts.empty()) return std::nullopt;
+  N lo = ts[0], hi = ts[0];
+  for (const N& t : ts) {
+    if (compare_n(t, lo) < 0) lo = t;
+    if (compare_n(t, hi) > 0) hi = t;
+  }
+  return std::make_pair(lo, hi);
+}
+
+} // namespace
+
+template <class N>
+TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, const N& span_lo, const N& span_hi,
+                          const std::array<double, 3>& ref0, const std::array<double, 3>& ref1, bool use_bvh) {
+  using L = Exact3<N>;
+  using V = typename L::Vector;
+  TraceResult<N> out;
+
+  // Candidate faces
+  std::vector<int> faces;
+  std::array<double, 3> dd{ref1[0] - ref0[0], ref1[1] - ref0[1], ref1[2] - ref0[2]};
+  double len2 = dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2];
+  if (use_bvh && len2 > 1e-6 * s.extent() * s.extent()) {
+    faces = s.faces_near_line(ref0, dd);
+  } else {
+    faces.resize(s.faces().size());
+    for (std::size_t i = 0; i < faces.size(); ++i) faces[i] = static_cast<int>(i);
+  }
+
+  std::vector<Event<N>> blocks;
+  std::map<int, N> vertex_contacts, edge_contacts; // element -> parameter
+  std::map<int, std::pair<N, N>> plane_hull;       // in-plane face -> [min t, max t] of its contact points
+  std::map<int, N> in_plane_edges;
+
+  for (int f : faces) {
+    const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
+    V nrm = L::lift_vector(face.normal);
+    N s0 = dot(nrm, line.p - L::lift_point(face.origin)), s1 = dot(nrm, line.d);
+    if (sign_int(s1) != 0) {
+      // The line crosses the plane at one point: locate it in the face
+      N t = N(-s0 / s1);
+      typename L::Point x = line.p + t * line.d;
+      Location loc = locate_in_face(s, face, x);
+      switch (loc.kind) {
+      case Location::Kind::outside:
+        break;
+      case Location::Kind::inside:
+        blocks.push_back({t, f});
+        break;
+      case Location::Kind::on_vertex:
+        vertex_contacts.emplace(face.vertices[static_cast<std::size_t>(loc.index)], t);
+        break;
+      case Location::Kind::on_edge:
+        edge_contacts.emplace(face.edges[static_cast<std::size_t>(loc.index)], t);
+        break;
+      }
+      continue;
+    }
+    if (sign_int(s0) != 0) continue; // parallel to the plane, off it
+    // The line lies in the face's plane: its vertices on the line and the sides it crosses
+    std::optional<std::pair<N, N>> hull = collect_in_plane(s, f, line, vertex_contacts, in_plane_edges);
+    if (hull) plane_hull.emplace(f, *hull);
+  }
+
+  // Decide each contact by the tangency of the sheet there
+  auto smallest_face = [&](const std::vector<int>& fs) {
+    return fs.empty() ? -1 : *std::min_element(fs.begin(), fs.end());
+  };
+  std::map<int, Tangency> vertex_kind;
+  for (const auto& [v, t] : vertex_contacts) {
+    Tangency k = vertex_tangency(s, v, line.d);
+    vertex_kind[v] = k;
+    if (k == Tangency::crossing) blocks.push_back({t, smallest_face(s.vertices()[static_cast<std::size_t>(v)].faces)});
+  }
+  std::map<int, Tangency> edge_kind;
+  for (auto* contacts : {&edge_contacts, &in_plane_edges}) {
+    for (const auto& [e, t] : *contacts) {
+      if (edge_kind.count(e)) continue;
+      Tangency k = edge_tangency(s, e, line.d);
+      edge_kind[e] = k;
+      if (k == Tangency::crossing) blocks.push_back({t, smallest_face(s.edges()[static_cast<std::size_t>(e)].faces)});
+    }
+  }
+
+  // The free segment: nearest blocks beyond the span on each side
+  for (const Event<N>& b : blocks) {
+    if (compare_n(b.t, span_lo) >= 0 && compare_n(b.t, span_hi) <= 0) {
+      out.blocked = true;
+      return out;
+    }
+    if (compare_n(b.t, span_lo) < 0) {
+      int c = out.lo ? compare_n(b.t, *out.lo) : 1;
+      if (c > 0 || (c == 0 && b.polygon < out.extremity_lo)) {
+        out.lo = b.t;
+        out.extremity_lo = b.polygon;
+      }
+    } else {
+      int c = out.hi ? compare_n(b.t, *out.hi) : -1;
+      if (c < 0 || (c == 0 && b.polygon < out.extremity_hi)) {
+        out.hi = b.t;
+        out.extremity_hi = b.polygon;
+      }
+    }
+  }
+  auto inside = [&](const N& t) {
+    return (!out.lo || compare_n(t, *out.lo) > 0) && (!out.hi || compare_n(t, *out.hi) < 0);
+  };
+
+  // Contacts inside the free segment
+  for (const auto& [v, t] : vertex_contacts) {
+    if (!inside(t)) continue;
+    out.vertices.push_back(v);
+    out.vertex_t.push_back(t);
+    out.grazing_vertex = out.grazing_vertex || vertex_kind[v] == Tangency::grazing;
+  }
+  for (const auto& [e, t] : edge_contacts) {
+    if (!inside(t)) continue;
+    if (edge_kind[e] == Tangency::grazing)
+      out.in_plane_edges.push_back(e);
+    else {
+      out.edges.push_back(e);
+      out.edge_t.push_back(t);
+    }
+  }
+  for (const auto& [e, t] : in_plane_edges)
+    if (inside(t) && !edge_contacts.count(e)) out.in_plane_edges.push_back(e);
+  std::sort(out.in_plane_edges.begin(), out.in_plane_edges.end());
+  out.in_plane_edges.erase(std::unique(out.in_plane_edges.begin(), out.in_plane_edges.end()), out.in_plane_edges.end());
+  for (const auto& [f, hull] : plane_hull) {
+    bool meets = (!out.hi || compare_n(hull.first, *out.hi) < 0) && (!out.lo || compare_n(hull.second, *out.lo) > 0);
+    if (meets) out.plane_faces.push_back(f);
+  }
+  return out;
+}
+
+template <class N>
+std::optional<std::pair<N, N>> in_plane_extent(const SkeletonScene& s, int f, const TraceLine<N>& line) {
+  std::map<int, N> vertices, sides;
+  return collect_in_plane(s, f, line, vertices, sides);
+}
+
+template std::optional<std::pair<Rational, Rational>> in_plane_extent(const SkeletonScene&, int,
+                                                                      const TraceLine<Rational>&);
+template std::optional<std::pair<QuadraticNumber, QuadraticNumber>> in_plane_extent(const SkeletonScene&, int,
+                                                                                    const TraceLine<QuadraticNumber>&);
+
+template TraceResult<Rational> trace_line(const SkeletonScene&, const TraceLine<Rational>&, const Rational&,
+                                          const Rational&, const std::array<double, 3>&, const std::array<double, 3>&,
+                                          bool);
+template TraceResult<QuadraticNumber> trace_line(const SkeletonScene&, const TraceLine<QuadraticNumber>&,
+                                                 const QuadraticNumber&, const QuadraticNumber&,
+                                                 const std::array<double, 3>&, const std::array<double, 3>&, bool);
+
+} // namespace penumbra

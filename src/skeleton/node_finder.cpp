@@ -1,0 +1,530 @@
+#include "penumbra/skeleton/node_finder.hpp"
+
+#include "penumbra/exact/lines_through_four.hpp"
+#include "penumbra/exact/plucker.hpp"
+#include "penumbra/skeleton/line_trace.hpp"
+#include "penumbra/skeleton/tangency.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+#include <tuple>
+
+namespace penumbra {
+
+namespace {
+
+using internal::sign_int;
+
+std::array<double, 3> to_d(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
+std::array<double, 3> to_d(const QuadraticPoint_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
+
+QuadraticNumber to_q(const Rational& x) { return QuadraticNumber(x); }
+const QuadraticNumber& to_q(const QuadraticNumber& x) { return x; }
+QuadraticPoint_3 to_q(const Point_3& p) { return lift(p); }
+const QuadraticPoint_3& to_q(const QuadraticPoint_3& p) { return p; }
+QuadraticVector_3 to_q(const Vector_3& v) { return lift(v); }
+const QuadraticVector_3& to_q(const QuadraticVector_3& v) { return v; }
+
+bool same_plane(const SkeletonFace& a, const SkeletonFace& b) {
+  return cross(a.normal, b.normal).is_zero() && sgn(dot(a.normal, b.origin - a.origin)) == 0;
+}
+
+/// Edges required by each node type beyond its vertices and face planes.
+std::size_t required_edges(NodeType t) {
+  switch (t) {
+  case NodeType::VV:
+    return 0;
+  case NodeType::VEE:
+    return 2;
+  case NodeType::E4:
+    return 4;
+  case NodeType::FvE:
+    return 1;
+  case NodeType::FEE:
+    return 2;
+  case NodeType::FF:
+    return 0;
+  }
+  return 0;
+}
+
+bool same_line(const Node& a, const Node& b) {
+  try {
+    return cross(a.direction, b.direction).is_zero() && cross(b.point - a.point, a.direction).is_zero();
+  } catch (const std::logic_error&) {
+    return false; // different radicands: different quadratic fields, so different lines
+  }
+}
+
+class Finder {
+public:
+  Finder(const SkeletonScene& s, const NodeFinderOptions& o) : m_s(s), m_opt(o) {}
+
+  void vv();
+  void vee();
+  void e4();
+  void face_nodes();
+
+  std::vector<Node> nodes;
+  std::uint64_t infinite_families = 0;
+
+private:
+  /// Reference points for the BVH: the point of the line nearest the scene's centre and one an
+  /// extent away along it.
+  std::pair<std::array<double, 3>, std::array<double, 3>> refs(const Point_3& p, const Vector_3& d) const {
+    std::array<double, 3> c = m_s.centre();
+    Point_3 centre{Rational(c[0]), Rational(c[1]), Rational(c[2])};
+    Point_3 near = p + Rational(dot(centre - p, d) / dot(d, d)) * d;
+    std::array<double, 3> r0 = to_d(near), dd{to_real(d.x), to_real(d.y), to_real(d.z)};
+    double len = std::sqrt(dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2]);
+    std::array<double, 3> r1;
+    for (std::size_t k = 0; k < 3; ++k) r1[k] = r0[k] + dd[k] / len * m_s.extent();
+    return {r0, r1};
+  }
+
+  void consider_rational(const Point_3& p, const Vector_3& d, std::vector<Rational> ts) {
+    if (d.is_zero()) return; // coincident construction points (a vertex on the piercing edge): no line
+    auto [lo, hi] = std::minmax_element(ts.begin(), ts.end());
+    auto [r0, r1] = refs(p, d);
+    consider(TraceLine<Rational>{p, d}, *lo, *hi, r0, r1);
+  }
+
+  template <class N>
+  void consider(const TraceLine<N>& line, const N& lo, const N& hi, const std::array<double, 3>& r0,
+                const std::array<double, 3>& r1, bool refs_accurate = true);
+
+  void coplanar_quadruple(const std::array<std::size_t, 4>& q, std::size_t x, std::size_t y,
+                          const std::vector<PluckerLine>& lines);
+
+  const SkeletonScene& m_s;
+  NodeFinderOptions m_opt;
+  std::map<std::tuple<std::vector<int>, std::vector<int>, std::vector<int>>, std::vector<std::size_t>> m_buckets;
+};
+
+template <class N>
+void Finder::consider(const TraceLine<N>& line, const N& lo, const N& hi, const std::array<double, 3>& r0,
+                      const std::array<double, 3>& r1, bool refs_accurate) {
+  TraceResult<N> r = trace_line(m_s, line, lo, hi, r0, r1, m_opt.use_bvh && refs_accurate);
+  if (r.blocked) return;
+
+  // Classify by the contacts on the free segment (fewest visual events: vertices first, then face planes)
+  std::vector<int> planes;
+  for (int f : r.plane_faces) {
+    bool known = false;
+    for (int g : planes)
+      known = known || same_plane(m_s.faces()[static_cast<std::size_t>(f)], m_s.faces()[static_cast<std::size_t>(g)]);
+    if (!known) planes.push_back(f);
+  }
+  std::size_t nv = r.vertices.size(), ne = r.edges.size(), np = planes.size();
+  std::optional<NodeType> type;
+  if (nv >= 2)
+    type = NodeType::VV;
+  else if (nv == 1) {
+    if (np >= 1) {
+      if (ne >= 1)
+        type = NodeType::FvE;
+      else if (np >= 2)
+        type = NodeType::FF;
+    } else if (ne >= 2) {
+      type = NodeType::VEE;
+    }
+  } else if (np >= 2) {
+    type = NodeType::FF;
+  } else if (np == 1) {
+    if (ne >= 2) type = NodeType::FEE;
+  } else if (ne >= 4) {
+    type = NodeType::E4;
+  }
+  if (!type) return; // not an isolated line: fewer than four constraints on the free segment
+
+  Node n;
+  n.type = *type;
+  n.point = to_q(line.p);
+  n.direction = to_q(line.d);
+  n.vertices = r.vertices;
+  n.edges = r.edges;
+  n.faces = r.plane_faces;
+  for (const N& t : r.vertex_t) n.vertex_t.push_back(to_q(t));
+  for (const N& t : r.edge_t) n.edge_t.push_back(to_q(t));
+  n.lo.polygon = r.extremity_lo;
+  n.hi.polygon = r.extremity_hi;
+  if (r.lo) n.lo.t = to_q(*r.lo);
+  if (r.hi) n.hi.t = to_q(*r.hi);
+
+  // Degeneracy tags
+  std::set<Degeneracy> tags;
+  if (nv >= 3) tags.insert(Degeneracy::aligned_vertices);
+  if (ne > required_edges(*type)) tags.insert(Degeneracy::many_edges);
+  bool face_type = *type == NodeType::FvE || *type == NodeType::FEE || *type == NodeType::FF;
+  if ((!face_type && np >= 1) || r.plane_faces.size() > np || (*type == NodeType::FF && np >= 3))
+    tags.insert(Degeneracy::coplanar_generators);
+  for (std::size_t i = 0; i < ne; ++i)
+    for (std::size_t j = i + 1; j < ne; ++j) {
+      const SkeletonEdge &a = m_s.edges()[static_cast<std::size_t>(r.edges[i])],
+                         &b = m_s.edges()[static_cast<std::size_t>(r.edges[j])];
+      PluckerLine la = PluckerLine::through(m_s.point(a.v0), m_s.point(a.v1));
+      PluckerLine lb = PluckerLine::through(m_s.point(b.v0), m_s.point(b.v1));
+      if (side(la, lb) == Sign::zero) tags.insert(Degeneracy::coplanar_generators);
+      if (cross(la.d, lb.d).is_zero()) tags.insert(Degeneracy::parallel_edges);
+    }
+  if (r.grazing_vertex) tags.insert(Degeneracy::grazing);
+  for (int v : n.vertices)
+    if (m_s.vertices()[static_cast<std::size_t>(v)].touching) tags.insert(Degeneracy::touching);
+  for (int e : n.edges)
+    if (m_s.edges()[static_cast<std::size_t>(e)].touching) tags.insert(Degeneracy::touching);
+  n.tags.assign(tags.begin(), tags.end());
+
+  // One node per line and generators
+  std::vector<std::size_t>& bucket = m_buckets[std::make_tuple(n.vertices, n.edges, n.faces)];
+  for (std::size_t i : bucket)
+    if (same_line(nodes[i], n)) return;
+  bucket.push_back(nodes.size());
+  nodes.push_back(std::move(n));
+}
+
+void Finder::vv() {
+  // Lines through two vertices
+  std::size_t nv = m_s.vertices().size();
+  for (std::size_t i = 0; i < nv; ++i) {
+    if (m_s.vertices()[i].faces.empty()) continue;
+    for (std::size_t j = i + 1; j < nv; ++j) {
+      if (m_s.vertices()[j].faces.empty()) continue;
+      const Point_3 &a = m_s.point(static_cast<int>(i)), &b = m_s.point(static_cast<int>(j));
+      consider_rational(a, b - a, {Rational(0), Rational(1)});
+    }
+  }
+}
+
+void Finder::vee() {
+  // Lines through a vertex meeting two edges at interior points, both seen as silhouettes from it
+  const auto& edges = m_s.edges();
+  std::size_t nv = m_s.vertices().size(), ne = edges.size();
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (m_s.vertices()[v].faces.empty()) continue;
+    const Point_3& p = m_s.point(static_cast<int>(v));
+    // Edges off v whose plane with v does not separate their faces
+    std::vector<int> seen;
+    std::vector<Vector_3> normal(ne);
+    for (std::size_t e = 0; e < ne; ++e) {
+      const Point_3 &a = m_s.point(edges[e].v0), &b = m_s.point(edges[e].v1);
+      normal[e] = cross(a - p, b - p);
+      if (normal[e].is_zero()) continue;
+      if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing) continue;
+      seen.push_back(static_cast<int>(e));
+    }
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      int e1 = seen[i];
+      const Point_3 &a1 = m_s.point(edges[static_cast<std::size_t>(e1)].v0),
+                    &b1 = m_s.point(edges[static_cast<std::size_t>(e1)].v1);
+      for (std::size_t j = i + 1; j < seen.size(); ++j) {
+        int e2 = seen[j];
+        const Point_3 &a2 = m_s.point(edges[static_cast<std::size_t>(e2)].v0),
+                      &b2 = m_s.point(edges[static_cast<std::size_t>(e2)].v1);
+        // The plane (v, e1) must cut e2 strictly inside, and (v, e2) cut e1
+        const Vector_3 &n1 = normal[static_cast<std::size_t>(e1)], &n2 = normal[static_cast<std::size_t>(e2)];
+        if (sgn(dot(n1, a2 - p)) * sgn(dot(n1, b2 - p)) >= 0) continue;
+        if (sgn(dot(n2, a1 - p)) * sgn(dot(n2, b1 - p)) >= 0) continue;
+        PointLinesResult r =
+            line_through_point_and_two_lines(p, PluckerLine::through(a1, b1), PluckerLine::through(a2, b2));
+        if (r.kind != PointLinesResult::Kind::one) continue;
+        const Vector_3& d = r.line->d;
+        Rational dd = dot(d, d);
+        consider_rational(
+            p, d, {Rational(0), Rational(dot(*r.on_first - p, d) / dd), Rational(dot(*r.on_second - p, d) / dd)});
+      }
+    }
+  }
+}
+
+void Finder::e4() {
+  const auto& edges = m_s.edges();
+  std::size_t ne = edges.size();
+  std::vector<PluckerLine> lines;
+  for (const SkeletonEdge& e : edges) lines.push_back(PluckerLine::through(m_s.point(e.v0), m_s.point(e.v1)));
+  // Pair relations: sharing a vertex (such quadruples pass through it: VEE, or lie in a plane)
+  // and coplanarity (their transversals lie in the pair's plane: rational)
+  std::vector<std::uint8_t> rel(ne * ne, 0);
+  for (std::size_t i = 0; i < ne; ++i)
+    for (std::size_t j = i + 1; j < ne; ++j) {
+      const SkeletonEdge &a = edges[i], &b = edges[j];
+      std::uint8_t r = 0;
+      if (a.v0 == b.v0 || a.v0 == b.v1 || a.v1 == b.v0 || a.v1 == b.v1)
+        r |= 1;
+      else if (side(lines[i], lines[j]) == Sign::zero)
+        r |= 2;
+      rel[i * ne + j] = rel[j * ne + i] = r;
+    }
+  // Silhouette pruning: a line meeting edge i at an interior point and another point p is crossing
+  // at i when p lies strictly inside the wedge W spanned by i's two faces (or its opposite -W): the
+  // plane through i and p separates them. A pair (i, j) with all of segment j strictly in W or in -W
+  // has no tangent transversal (bit 4). For a flat edge W is a half-space.
+  struct Wedge {
+    bool usable = false, flat = false;
+    Point_3 a;
+    Vector_3 m1, m2;
+  };
+  std::vector<Wedge> wedge(ne);
+  for (std::size_t i = 0; i < ne; ++i) {
+    const SkeletonEdge& e = edges[i];
+    if (e.faces.size() != 2) continue;
+    std::array<Vector_3, 2> inward, normal;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(e.faces[k])];
+      std::size_t n = face.vertices.size(), at = 0;
+      while (face.edges[at] != static_cast<int>(i)) ++at;
+      inward[k] = cross(face.normal, m_s.point(face.vertices[(at + 1) % n]) - m_s.point(face.vertices[at]));
+      normal[k] = face.normal;
+    }
+    Wedge& w = wedge[i];
+    w.usable = true;
+    w.a = m_s.point(e.v0);
+    int s1 = sgn(dot(normal[0], inward[1])), s2 = sgn(dot(normal[1], inward[0]));
+    if (s1 == 0 || s2 == 0) {
+      w.flat = true;
+      w.m1 = normal[0];
+      continue;
+    }
+    w.m1 = Rational(s1) * normal[0];
+    w.m2 = Rational(s2) * normal[1];
+  }
+  auto hopeless = [&](std::size_t i, std::size_t j) {
+    const Wedge& w = wedge[i];
+    if (!w.usable) return false;
+    const Point_3 &p = m_s.point(edges[j].v0), &q = m_s.point(edges[j].v1);
+    if (w.flat) {
+      int sp = sgn(dot(w.m1, p - w.a)), sq = sgn(dot(w.m1, q - w.a));
+      return sp * sq > 0;
+    }
+    int p1 = sgn(dot(w.m1, p - w.a)), p2 = sgn(dot(w.m2, p - w.a));
+    int q1 = sgn(dot(w.m1, q - w.a)), q2 = sgn(dot(w.m2, q - w.a));
+    return (p1 > 0 && p2 > 0 && q1 > 0 && q2 > 0) || (p1 < 0 && p2 < 0 && q1 < 0 && q2 < 0);
+  };
+  for (std::size_t i = 0; i < ne; ++i)
+    for (std::size_t j = i + 1; j < ne; ++j)
+      if (hopeless(i, j) || hopeless(j, i)) {
+        rel[i * ne + j] |= 4;
+        rel[j * ne + i] |= 4;
+      }
+  auto R = [&](std::size_t i, std::size_t j) { return rel[i * ne + j]; };
+  for (std::size_t i = 0; i < ne; ++i)
+    for (std::size_t j = i + 1; j < ne; ++j) {
+      if (R(i, j) & 5) continue;
+      for (std::size_t k = j + 1; k < ne; ++k) {
+        if ((R(i, k) | R(j, k)) & 5) continue;
+        for (std::size_t l = k + 1; l < ne; ++l) {
+          if ((R(i, l) | R(j, l) | R(k, l)) & 5) continue;
+          std::array<std::size_t, 4> q{i, j, k, l};
+          // A coplanar pair: the transversal is the line through the other two's piercing points
+          std::optional<std::pair<std::size_t, std::size_t>> pair;
+          for (std::size_t x = 0; x < 4 && !pair; ++x)
+            for (std::size_t y = x + 1; y < 4 && !pair; ++y)
+              if (R(q[x], q[y]) & 2) pair = std::make_pair(x, y);
+          if (pair) {
+            coplanar_quadruple(q, pair->first, pair->second, lines);
+            continue;
+          }
+          std::array<E4Generator, 4> g;
+          for (std::size_t x = 0; x < 4; ++x) g[x] = {m_s.point(edges[q[x]].v0), m_s.point(edges[q[x]].v1)};
+          E4Result res = lines_through_four(g);
+          if (res.kind == E4Result::Kind::infinitely_many) {
+            ++infinite_families;
+            continue;
+          }
+          for (const E4Line& t : res.lines) {
+            bool inside = true;
+            for (std::size_t x = 0; x < 4 && inside; ++x)
+              inside = t.t[x] && compare(*t.t[x], QuadraticNumber(0)) > 0 && compare(*t.t[x], QuadraticNumber(1)) < 0;
+            if (!inside) continue;
+            QuadraticNumber dd = dot(t.direction, t.direction);
+            std::vector<QuadraticNumber> ts;
+            for (std::size_t x = 0; x < 4; ++x) ts.push_back(dot(*t.meets[x] - t.point, t.direction) / dd);
+            std::size_t lo = 0, hi = 0;
+            for (std::size_t x = 1; x < 4; ++x) {
+              if (compare(ts[x], ts[lo]) < 0) lo = x;
+              if (compare(ts[x], ts[hi]) > 0) hi = x;
+            }
+            // The rounded meeting points must be far more accurate than the BVH's margin: bound
+            // the rounding of each a + b√r by the size of its parts, else test every face
+            double worst = 0;
+            for (const QuadraticPoint_3* m : {&*t.meets[lo], &*t.meets[hi]})
+              for (const QuadraticNumber* c : {&m->x, &m->y, &m->z})
+                worst =
+                    std::max(worst, std::abs(to_real(c->rational_part())) +
+                                        std::abs(to_real(c->root_coefficient())) * std::sqrt(to_real(c->radicand())));
+            bool accurate = 16 * 0x1p-52 * worst < 0.25 * m_s.line_margin();
+            consider(TraceLine<QuadraticNumber>{t.point, t.direction}, ts[lo], ts[hi], to_d(*t.meets[lo]),
+                     to_d(*t.meets[hi]), accurate);
+          }
+        }
+      }
+    }
+}
+
+void Finder::coplanar_quadruple(const std::array<std::size_t, 4>& q, std::size_t x, std::size_t y,
+                                const std::vector<PluckerLine>& lines) {
+  // Edges a, b coplanar (parallel, or their lines meet off the segments): a line meeting both at
+  // interior points lies in their plane, so it is the line through the points where c and d pierce it
+  const auto& edges = m_s.edges();
+  std::size_t a = q[x], b = q[y];
+  std::array<std::size_t, 2> others{};
+  std::size_t o = 0;
+  for (std::size_t k = 0; k < 4; ++k)
+    if (k != x && k != y) others[o++] = q[k];
+  const Point_3& pa = m_s.point(edges[a].v0);
+  Vector_3 n = cross(lines[a].d, lines[b].d);
+  if (n.is_zero()) n = cross(lines[a].d, m_s.point(edges[b].v0) - pa);
+  if (n.is_zero()) return; // the same line
+  std::array<Point_3, 2> pierce;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Point_3 &c0 = m_s.point(edges[others[k]].v0), &c1 = m_s.point(edges[others[k]].v1);
+    Rational s0 = dot(n, c0 - pa), s1 = dot(n, c1 - pa);
+    if (sgn(s0) * sgn(s1) >= 0) return; // in the plane, or not crossing it strictly inside
+    pierce[k] = c0 + Rational(s0 / (s0 - s1)) * (c1 - c0);
+  }
+  if (pierce[0] == pierce[1]) return;
+  PluckerLine l = PluckerLine::through(pierce[0], pierce[1]);
+  std::vector<Rational> ts{Rational(0), Rational(1)};
+  Vector_3 d = pierce[1] - pierce[0];
+  Rational dd = dot(d, d);
+  for (std::size_t e : {a, b}) {
+    if (classify_segment(l, m_s.point(edges[e].v0), m_s.point(edges[e].v1)) != SegmentStab::interior) return;
+    std::optional<Point_3> m = meeting_point(l, lines[e]);
+    if (!m) return;
+    ts.push_back(dot(*m - pierce[0], d) / dd);
+  }
+  consider_rational(pierce[0], d, ts);
+}
+
+void Finder::face_nodes() {
+  const auto& faces = m_s.faces();
+  const auto& edges = m_s.edges();
+  // FvE and FEE: lines in a face's plane through the points where edges pierce it
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const SkeletonFace& face = faces[f];
+    std::vector<Point_3> pierce;
+    for (const SkeletonEdge& e : edges) {
+      const Point_3 &a = m_s.point(e.v0), &b = m_s.point(e.v1);
+      Rational sa = dot(face.normal, a - face.origin), sb = dot(face.normal, b - face.origin);
+      if (sgn(sa) * sgn(sb) >= 0) continue;
+      pierce.push_back(a + Rational(sa / (sa - sb)) * (b - a));
+    }
+    for (int w : m_s.vertices_in_plane(static_cast<int>(f))) {
+      const Point_3& p = m_s.point(w);
+      for (const Point_3& x : pierce) consider_rational(p, x - p, {Rational(0), Rational(1)});
+    }
+    for (std::size_t i = 0; i < pierce.size(); ++i)
+      for (std::size_t j = i + 1; j < pierce.size(); ++j)
+        if (!(pierce[i] == pierce[j])) consider_rational(pierce[i], pierce[j] - pierce[i], {Rational(0), Rational(1)});
+  }
+  // FF: the line common to two face planes, where it meets both faces
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    for (std::size_t g = f + 1; g < faces.size(); ++g) {
+      const SkeletonFace &a = faces[f], &b = faces[g];
+      Vector_3 d = cross(a.normal, b.normal);
+      if (d.is_zero()) continue;
+      Rational ha = dot(a.normal, a.origin - Point_3{0, 0, 0}), hb = dot(b.normal, b.origin - Point_3{0, 0, 0});
+      Vector_3 c = Rational(1 / dot(d, d)) * (ha * cross(b.normal, d) + hb * cross(d, a.normal));
+      TraceLine<Rational> line{Point_3{c.x, c.y, c.z}, d};
+      auto ea = in_plane_extent(m_s, static_cast<int>(f), line), eb = in_plane_extent(m_s, static_cast<int>(g), line);
+      if (!ea || !eb) continue;
+      // A span joining the two faces' extents: the middle of their overlap, or the gap between them
+      Rational lo = std::max(ea->first, eb->first), hi = std::min(ea->second, eb->second);
+      std::vector<Rational> ts =
+          lo <= hi ? std::vector<Rational>{Rational((lo + hi) / 2)} : std::vector<Rational>{hi, lo};
+      consider_rational(line.p, d, ts);
+    }
+}
+
+} // namespace
+
+SkeletonNodes SkeletonNodes::find(const SkeletonScene& scene, const NodeFinderOptions& options) {
+  Finder finder(scene, options);
+  SkeletonNodes out;
+  auto timed = [&](std::size_t phase, auto&& loop) {
+    auto t0 = std::chrono::steady_clock::now();
+    loop();
+    out.m_seconds[phase] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  timed(0, [&] { finder.vv(); });
+  timed(1, [&] { finder.face_nodes(); });
+  timed(2, [&] { finder.vee(); });
+  if (options.e4) timed(3, [&] { finder.e4(); });
+  out.m_nodes = std::move(finder.nodes);
+  // Deterministic order: by type, then generators (loops run in index order, so ties keep it)
+  std::stable_sort(out.m_nodes.begin(), out.m_nodes.end(), [](const Node& a, const Node& b) {
+    return std::tie(a.type, a.vertices, a.edges, a.faces) < std::tie(b.type, b.vertices, b.edges, b.faces);
+  });
+  for (const Node& n : out.m_nodes) {
+    ++out.m_counts.by_type[static_cast<std::size_t>(n.type)];
+    for (Degeneracy d : n.tags) out.m_counts.by_tag.add(d);
+  }
+  out.m_counts.e4_infinite_families = finder.infinite_families;
+  return out;
+}
+
+namespace {
+
+std::size_t limb_bytes(const Rational& q) {
+  return (static_cast<std::size_t>(q.get_num_mpz_t()->_mp_alloc) +
+          static_cast<std::size_t>(q.get_den_mpz_t()->_mp_alloc)) *
+         sizeof(mp_limb_t);
+}
+std::size_t limb_bytes(const QuadraticNumber& x) {
+  return limb_bytes(x.rational_part()) + limb_bytes(x.root_coefficient()) + limb_bytes(x.radicand());
+}
+
+} // namespace
+
+std::size_t SkeletonNodes::bytes() const {
+  std::size_t b = sizeof(*this) + m_nodes.capacity() * sizeof(Node);
+  for (const Node& n : m_nodes) {
+    b += (n.vertices.capacity() + n.edges.capacity() + n.faces.capacity()) * sizeof(int);
+    b += (n.vertex_t.capacity() + n.edge_t.capacity()) * sizeof(QuadraticNumber) + n.tags.capacity();
+    for (const QuadraticNumber* c :
+         {&n.point.x, &n.point.y, &n.point.z, &n.direction.x, &n.direction.y, &n.direction.z})
+      b += limb_bytes(*c);
+    for (const auto* ts : {&n.vertex_t, &n.edge_t})
+      for (const QuadraticNumber& t : *ts) b += limb_bytes(t);
+    for (const NodeExtremity* e : {&n.lo, &n.hi})
+      if (e->t) b += limb_bytes(*e->t);
+  }
+  return b;
+}
+
+bool SkeletonNodes::is_valid(std::ostream* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why << "SkeletonNodes: " << m << '\n';
+    return false;
+  };
+  NodeCounts c;
+  for (std::size_t i = 0; i < m_nodes.size(); ++i) {
+    const Node& n = m_nodes[i];
+    for (const auto* v : {&n.vertices, &n.edges, &n.faces})
+      if (!std::is_sorted(v->begin(), v->end()) || std::adjacent_find(v->begin(), v->end()) != v->end())
+        return fail("node " + std::to_string(i) + ": generators not sorted and unique");
+    if (!std::is_sorted(n.tags.begin(), n.tags.end()) ||
+        std::adjacent_find(n.tags.begin(), n.tags.end()) != n.tags.end())
+      return fail("node " + std::to_string(i) + ": tags not sorted and unique");
+    if (n.direction.is_zero()) return fail("node " + std::to_string(i) + ": zero direction");
+    for (const auto* ts : {&n.vertex_t, &n.edge_t})
+      for (const QuadraticNumber& t : *ts)
+        if ((n.lo.t && compare(t, *n.lo.t) <= 0) || (n.hi.t && compare(t, *n.hi.t) >= 0))
+          return fail("node " + std::to_string(i) + ": a generator outside its free segment");
+    if (i > 0) {
+      const Node& p = m_nodes[i - 1];
+      if (std::tie(p.type, p.vertices, p.edges, p.faces) == std::tie(n.type, n.vertices, n.edges, n.faces) &&
+          same_line(p, n))
+        return fail("nodes " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                    " are the same line with the same generators");
+    }
+    ++c.by_type[static_cast<std::size_t>(n.type)];
+  }
+  if (c.by_type != m_counts.by_type) return fail("counts by type disagree with the nodes");
+  return true;
+}
+
+} // namespace penumbra

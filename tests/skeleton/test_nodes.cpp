@@ -1,0 +1,473 @@
+// Nodes of the Visibility Skeleton (paper sec. 2, [DDP97]): hand-counted node sets of small
+// configurations, invariance under exact motions, exact incidence of every node's line with its
+// generators, and an independent check that every free segment is free.
+#include "penumbra/scene/adjacency.hpp"
+#include "penumbra/skeleton/node_finder.hpp"
+#include "penumbra/skeleton/tangency.hpp"
+
+#include "support/generators.hpp"
+#include "support/obj_transform.hpp"
+#include "support/run.hpp"
+#include "support/scene_text.hpp"
+
+#include <catch2/catch.hpp>
+#include <rapidcheck/catch.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace penumbra;
+using namespace penumbra::test;
+
+namespace {
+
+// Two parallel triangles, T1 in z = 0 and T2 in z = 2, the lower one emitting.
+//
+// Hand count. Every polygon is a thin triangle, so every vertex is an open fan and every edge a
+// boundary edge: tangency holds for any line off the triangle's plane.
+// - VV, across the planes: 3 x 3 = 9 lines, each meeting plane z = 0 only at its T1 vertex and
+//   z = 2 only at its T2 vertex, so nothing else is met: 9 nodes, extremities null, no tags.
+// - VV, in a triangle's plane: the 3 edge lines of each triangle (a triangle has no diagonal): 6,
+//   each in the plane of the face it runs along (coplanar_generators) and tangent at its vertices
+//   only as a limit (grazing). The other plane is parallel, so nothing blocks them.
+// - VEE: a line through a vertex meeting two edges of the other triangle meets two coplanar
+//   adjacent edges, so it passes through their common vertex (a VV line) ; meeting an edge of its
+//   own triangle puts it in that plane, where the other triangle's edges, parallel to it, are not
+//   met. 0.
+// - E4: no two edges of a triangle avoid sharing a vertex, so no quadruple of pairwise disjoint
+//   edges exists. 0.
+// - FvE, FEE: no edge pierces either plane (the planes are parallel). FF: parallel planes. 0.
+const char* two_triangles = "mtllib std.mtl\no t1\nusemtl light\nv 0 0 0\nv 4 0 0\nv 0 4 0\nf 1 2 3\n"
+                            "o t2\nusemtl white\nv 1 1 2\nv 3 5 2\nv -1 3 2\nf 4 6 5\n";
+
+// A triangle T (z = 3) over a square S (z = 0).
+//
+// Hand count. Thin polygons again.
+// - VV across: 3 x 4 = 12 (each line meets each plane once, at its vertex).
+// - VV in S's plane: 4 edges and 2 diagonals; in T's plane: 3 edges. 9 lines, all
+//   coplanar_generators and grazing (a diagonal runs over S, in its plane, which never blocks).
+// - VEE: a T vertex with two S edges: adjacent ones give a VV line; opposite ones are parallel, so
+//   the plane through the vertex and one contains the other's direction and the only candidate
+//   is parallel to both (at infinity). An S vertex with two T edges: adjacent, VV. With one edge of
+//   its own polygon the line lies in that plane and misses the other's edges. 0.
+// - E4: at most two pairwise disjoint edges in S (opposite sides), one in T: no quadruple. 0.
+// - Face nodes: parallel planes, nothing pierces either. 0.
+// Total 21 VV, 9 of them tagged coplanar_generators and grazing.
+const char* triangle_over_square = "mtllib std.mtl\no s\nusemtl white\nv 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nf 1 2 3 4\n"
+                                   "o t\nusemtl light\nv 1 1 3\nv 3 1 3\nv 2 3 3\nf 5 7 6\n";
+
+// A closed cube [2,4] x [3,5] x [0,2] (six faces, outward) resting on the floor [0,8]^2 (z = 0).
+//
+// Hand count. Floor corners C1 (0,0), C2 (8,0), C3 (8,8), C4 (0,8); cube bottom vertices b (z = 0)
+// lie inside the floor polygon, top vertices t at z = 2.
+// - VV in the floor plane: the 8 points C and b have no three collinear (checked slope by slope),
+//   so C(8,2) = 28 lines. In-plane faces (floor, cube bottom) never block, the cube's side faces
+//   meet the plane only along the bottom edges, whose sheet (bottom face in the plane, side face
+//   off it) is grazed, not crossed: all 28 are nodes, coplanar_generators and grazing.
+// - VV top-top: 4 top edges and 2 top diagonals, in the top face's plane, tangent at the convex
+//   corners as limits: 6, coplanar_generators and grazing.
+// - VV top-bottom (4 vertical edges, 8 side diagonals, 4 body diagonals): every such line passes
+//   through a bottom vertex b, which lies inside the floor polygon, and leaves the floor's plane
+//   there: the floor is crossed at a generator, so none is a node (body diagonals also enter the
+//   cube). 0.
+// - VV floor corner - top vertex: the line C-t is tangent at t iff the ray from t towards C does
+//   not point into the cube, i.e. unless both its x and y components point inwards at t. From C1
+//   that excludes only t = (4,5,2); from C2 (2,5,2); from C3 (2,3,2); from C4 (4,3,2): 4 x 3 = 12.
+//   The cube is convex, so each of these meets it only at t: free, no tags.
+// - VEE, E4: a line tangent to the convex cube that meets two of its edges at interior points lies
+//   in a face plane, and one meeting two floor edges lies in the floor plane or passes through a
+//   floor corner; every candidate is a face-plane or VV line. 0 and 0.
+// - FvE: edges piercing a plane strictly inside: for the side face x = 2, the floor edges y = 0 and
+//   y = 8 at (2,0,0) and (2,8,0); likewise two for each side face; none for the floor, the bottom
+//   and the top (vertical cube edges end on those planes). Lines from a piercing point to the side
+//   face's two bottom vertices lie in the floor plane and hold both: the VV bottom edge line. To its
+//   two top vertices: 2 x 2 = 4 per side face, 16 in all, each tangent at its top vertex as a limit
+//   (grazing); the ones running over the face graze it and the vertical edge they cross.
+// - FEE: the two piercing points of a side face span its bottom edge line: VV. 0.
+// - FF: intersections of non-parallel face planes meeting both faces are cube edge lines. Top and
+//   bottom edges hold two vertices on their free segment: VV. A vertical edge line is blocked by
+//   the floor at its bottom vertex b; above b its free segment holds the top vertex and runs in the
+//   two side planes: FF, lower extremity the floor, grazing at t. 4.
+// Total 46 VV + 16 FvE + 4 FF = 66; coplanar_generators 34, grazing 54.
+std::string cube_on_floor() {
+  return "mtllib std.mtl\no floor\nusemtl white\nv 0 0 0\nv 8 0 0\nv 8 8 0\nv 0 8 0\nf 1 2 3 4\n"
+         "o cube\nusemtl light\n"
+         "v 2 3 0\nv 4 3 0\nv 4 5 0\nv 2 5 0\nv 2 3 2\nv 4 3 2\nv 4 5 2\nv 2 5 2\n"
+         "f 5 8 7 6\nf 9 10 11 12\nf 5 6 10 9\nf 6 7 11 10\nf 7 8 12 11\nf 8 5 9 12\n";
+}
+
+struct Built {
+  Scene scene;
+  Adjacency adjacency;
+  std::unique_ptr<SkeletonScene> skeleton;
+  SkeletonNodes nodes;
+};
+
+std::unique_ptr<Built> build(const std::string& obj, const NodeFinderOptions& options = {},
+                             const MtlResolver& mtl = standard_mtl()) {
+  auto b = std::make_unique<Built>();
+  LoadResult loaded = load_obj_text(obj, "test.obj", mtl);
+  for (const Diagnostic& d : loaded.diagnostics) UNSCOPED_INFO(format(d));
+  REQUIRE(loaded.scene.has_value());
+  b->scene = std::move(*loaded.scene);
+  b->adjacency = Adjacency::build(b->scene);
+  b->skeleton = std::make_unique<SkeletonScene>(b->scene, b->adjacency);
+  b->nodes = SkeletonNodes::find(*b->skeleton, options);
+  return b;
+}
+
+std::string describe(const NodeCounts& c) {
+  std::ostringstream os;
+  for (NodeType t : all_node_types) os << to_string(t) << ' ' << c[t] << ' ';
+  for (Degeneracy d : DegeneracyCounts::all())
+    if (c.by_tag[d]) os << to_string(d) << ' ' << c.by_tag[d] << ' ';
+  return os.str();
+}
+
+QuadraticPoint_3 at(const Node& n, const QuadraticNumber& t) { return n.point + t * n.direction; }
+
+/// Independent check of one node: its line passes through its generators exactly, and no polygon
+/// is crossed at an interior point of its free segment (convex polygons: strictly left of every
+/// side, about the normal); the extremities are hit where they are said to be.
+void check_node(const Built& b, const Node& n) {
+  const SkeletonScene& s = *b.skeleton;
+  INFO("node " << to_string(n.type));
+  for (std::size_t i = 0; i < n.vertices.size(); ++i) {
+    QuadraticPoint_3 p = lift(s.point(n.vertices[i]));
+    REQUIRE(cross(p - n.point, n.direction).is_zero());
+    REQUIRE(at(n, n.vertex_t[i]) == p);
+  }
+  for (std::size_t i = 0; i < n.edges.size(); ++i) {
+    const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(n.edges[i])];
+    QuadraticPoint_3 a = lift(s.point(e.v0)), x = at(n, n.edge_t[i]);
+    QuadraticVector_3 ab = lift(s.point(e.v1) - s.point(e.v0));
+    REQUIRE(cross(x - a, ab).is_zero());
+    REQUIRE((compare(dot(x - a, ab), QuadraticNumber(0)) > 0));
+    REQUIRE((compare(dot(x - a, ab), dot(ab, ab)) < 0));
+  }
+  for (int f : n.faces) {
+    const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
+    REQUIRE(sign_of(dot(lift(face.normal), n.direction)) == Sign::zero);
+    REQUIRE(sign_of(dot(lift(face.normal), n.point - lift(face.origin))) == Sign::zero);
+  }
+  REQUIRE(n.vertices.size() * 2 + n.edges.size() + n.faces.size() * 2 >= 4);
+  // Free: brute force over all polygons
+  for (std::size_t f = 0; f < s.faces().size(); ++f) {
+    const SkeletonFace& face = s.faces()[f];
+    QuadraticVector_3 nrm = lift(face.normal);
+    QuadraticNumber s1 = dot(nrm, n.direction);
+    if (sign_of(s1) == Sign::zero) continue; // parallel or in the plane: never blocks
+    QuadraticNumber t = -dot(nrm, n.point - lift(face.origin)) / s1;
+    QuadraticPoint_3 x = at(n, t);
+    bool strictly_inside = true, closed_inside = true;
+    for (std::size_t i = 0; i < face.vertices.size(); ++i) {
+      QuadraticPoint_3 a = lift(s.point(face.vertices[i])),
+                       c = lift(s.point(face.vertices[(i + 1) % face.vertices.size()]));
+      Sign side = sign_of(dot(cross(c - a, x - a), nrm));
+      strictly_inside = strictly_inside && side == Sign::positive;
+      closed_inside = closed_inside && side != Sign::negative;
+    }
+    bool in_open = (!n.lo.t || compare(t, *n.lo.t) > 0) && (!n.hi.t || compare(t, *n.hi.t) < 0);
+    INFO("polygon " << f);
+    REQUIRE(!(in_open && strictly_inside));
+    // (Left of every side is the interior only for convex faces: extremities checked on those)
+    bool convex = true;
+    for (std::size_t i = 0; i < face.vertices.size(); ++i) {
+      std::size_t m = face.vertices.size();
+      const Point_3 &p0 = s.point(face.vertices[i]), &p1 = s.point(face.vertices[(i + 1) % m]),
+                    &p2 = s.point(face.vertices[(i + 2) % m]);
+      convex = convex && sgn(dot(cross(p1 - p0, p2 - p1), face.normal)) >= 0;
+    }
+    if (convex && static_cast<int>(f) == n.lo.polygon && n.lo.t && *n.lo.t == t) REQUIRE(closed_inside);
+    if (convex && static_cast<int>(f) == n.hi.polygon && n.hi.t && *n.hi.t == t) REQUIRE(closed_inside);
+  }
+  REQUIRE((n.lo.polygon < 0) == !n.lo.t.has_value());
+  REQUIRE((n.hi.polygon < 0) == !n.hi.t.has_value());
+}
+
+void check_all(const Built& b) {
+  std::ostringstream why;
+  REQUIRE(b.skeleton->is_valid(&why));
+  REQUIRE(b.nodes.is_valid(&why));
+  INFO(why.str());
+  for (const Node& n : b.nodes.nodes()) check_node(b, n);
+}
+
+std::string cornell_text() { return slurp(source_path("scenes/cornell_box.obj")); }
+
+const MtlResolver& scenes_mtl() {
+  static const MtlResolver r = [](const std::string& name) -> std::optional<std::string> {
+    return slurp(source_path("scenes/" + name));
+  };
+  return r;
+}
+
+/// The same nodes (types, generators, extremities) in the same order.
+void require_same_nodes(const SkeletonNodes& a, const SkeletonNodes& b) {
+  REQUIRE(a.nodes().size() == b.nodes().size());
+  for (std::size_t i = 0; i < a.nodes().size(); ++i) {
+    const Node &x = a.nodes()[i], &y = b.nodes()[i];
+    REQUIRE(x.type == y.type);
+    REQUIRE(x.vertices == y.vertices);
+    REQUIRE(x.edges == y.edges);
+    REQUIRE(x.faces == y.faces);
+    REQUIRE(x.lo.polygon == y.lo.polygon);
+    REQUIRE(x.hi.polygon == y.hi.polygon);
+  }
+}
+
+/// The hand count of a scene: nodes by type (VV, VEE, E4, FvE, FEE, FF) and two tag counts.
+void expect_counts(const Built& b, const std::array<std::uint64_t, node_type_count>& by_type, std::uint64_t coplanar,
+                   std::uint64_t grazing) {
+  const NodeCounts& c = b.nodes.counts();
+  INFO(describe(c));
+  CHECK(c.by_type == by_type);
+  CHECK(c.by_tag[Degeneracy::coplanar_generators] == coplanar);
+  CHECK(c.by_tag[Degeneracy::grazing] == grazing);
+  CHECK(c.e4_infinite_families == 0);
+  check_all(b);
+}
+
+} // namespace
+
+TEST_CASE("two parallel triangles: 15 VV nodes, nothing else", "[skeleton][nodes]") {
+  auto b = build(two_triangles);
+  expect_counts(*b, {15, 0, 0, 0, 0, 0}, 6, 6);
+  for (const Node& n : b->nodes.nodes()) {
+    CHECK(n.lo.polygon == -1);
+    CHECK(n.hi.polygon == -1);
+  }
+}
+
+TEST_CASE("triangle over a square: 21 VV nodes", "[skeleton][nodes]") {
+  expect_counts(*build(triangle_over_square), {21, 0, 0, 0, 0, 0}, 9, 9);
+}
+
+TEST_CASE("cube on a floor: 46 VV, 16 FvE, 4 FF", "[skeleton][nodes][degenerate]") {
+  auto b = build(cube_on_floor());
+  expect_counts(*b, {46, 0, 0, 16, 0, 4}, 34, 54);
+  // The vertical edge lines end on the floor below
+  for (const Node& n : b->nodes.nodes())
+    if (n.type == NodeType::FF) {
+      CHECK(std::min(n.lo.polygon, n.hi.polygon) == -1);
+      CHECK(std::max(n.lo.polygon, n.hi.polygon) == 0);
+    }
+}
+
+TEST_CASE("tangency at a cube corner and along a boundary edge", "[skeleton][tangency]") {
+  auto b = build(cube_on_floor());
+  const SkeletonScene& s = *b->skeleton;
+  // Vertex (2,3,2) is scene vertex 8: lines into the cube cross, lines outside touch, lines along
+  // its edges or in its faces' planes graze
+  REQUIRE(s.point(8) == Point_3{2, 3, 2});
+  CHECK(vertex_tangency(s, 8, Vector_3{1, 1, -1}) == Tangency::crossing);
+  CHECK(vertex_tangency(s, 8, Vector_3{-1, -1, 1}) == Tangency::crossing); // the opposite ray enters
+  CHECK(vertex_tangency(s, 8, Vector_3{1, 1, 1}) == Tangency::tangent);    // over the corner
+  CHECK(vertex_tangency(s, 8, Vector_3{1, -1, 1}) == Tangency::tangent);
+  CHECK(vertex_tangency(s, 8, Vector_3{1, 0, 0}) == Tangency::grazing);
+  CHECK(vertex_tangency(s, 8, Vector_3{1, 1, 0}) == Tangency::grazing);
+  // A floor corner is an open fan: never crossed
+  REQUIRE(s.point(0) == Point_3{0, 0, 0});
+  CHECK(vertex_tangency(s, 0, Vector_3{1, 1, 1}) == Tangency::tangent);
+  CHECK(vertex_tangency(s, 0, Vector_3{1, 1, 0}) == Tangency::grazing);
+  // The cube's top edge from (2,3,2) to (4,3,2): silhouette iff the plane through the line and the
+  // edge leaves both faces (top z = 2, side y = 3) on one side
+  int top = s.edge_between(8, 9);
+  REQUIRE(top >= 0);
+  CHECK(edge_tangency(s, top, Vector_3{0, 1, 1}) == Tangency::tangent);   // over the edge, outside
+  CHECK(edge_tangency(s, top, Vector_3{0, 1, -1}) == Tangency::crossing); // into the cube
+  CHECK(edge_tangency(s, top, Vector_3{0, 1, 0}) == Tangency::grazing);   // in the top plane
+  // The floor's edges are boundary edges of a thin polygon
+  int floor_edge = s.edge_between(0, 1);
+  REQUIRE(floor_edge >= 0);
+  CHECK(edge_tangency(s, floor_edge, Vector_3{0, 1, 1}) == Tangency::tangent);
+  CHECK(edge_tangency(s, floor_edge, Vector_3{0, -1, 1}) == Tangency::tangent);
+}
+
+TEST_CASE("node counts are invariant under exact motions", "[skeleton][nodes][prop]") {
+  const std::pair<const char*, std::string> scenes[] = {{"two triangles: same counts by type and tag", two_triangles},
+                                                        {"triangle over a square: same counts", triangle_over_square},
+                                                        {"cube on a floor: same counts", cube_on_floor()}};
+  for (const auto& [name, text] : scenes) {
+    auto base = build(text);
+    // One property per scene, each under its own name (a Catch section runs once per name)
+    rc::prop(name, [&, &text = text] {
+      ExactTransform t = *exact_transform();
+      auto moved = build(transform_obj_text(text, t));
+      const NodeCounts &a = base->nodes.counts(), &c = moved->nodes.counts();
+      RC_ASSERT(a.by_type == c.by_type);
+      for (Degeneracy d : DegeneracyCounts::all()) RC_ASSERT(a.by_tag[d] == c.by_tag[d]);
+      RC_ASSERT(a.e4_infinite_families == c.e4_infinite_families);
+    });
+  }
+}
+
+TEST_CASE("the BVH proposes every face the exact trace needs", "[skeleton][nodes]") {
+  for (const std::string& text : {std::string(triangle_over_square), cube_on_floor()}) {
+    auto with = build(text), without = build(text, NodeFinderOptions{false, true});
+    require_same_nodes(with->nodes, without->nodes);
+  }
+}
+
+TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance", "[skeleton][nodes][cornell]") {
+  auto b = build(cornell_text(), {}, scenes_mtl());
+  check_all(*b);
+  const NodeCounts& c = b->nodes.counts();
+  INFO(describe(c));
+  CHECK(c[NodeType::VV] > 0);
+  // A rotation with a scale by 1/2 and a shift: same counts by type and tag. (Not a mirror: the
+  // red wall is not planar and is split at its vertex 1, which a mirror's reversed winding moves,
+  // so a mirrored Cornell box is a different scene.)
+  ExactTransform t;
+  t.perm = {2, 0, 1};
+  t.sign = {-1, -1, 1};
+  t.scale_log2 = -1;
+  t.shift = {7, -3, 11};
+  auto moved = build(transform_obj_text(cornell_text(), t), {}, scenes_mtl());
+  CHECK(moved->nodes.counts().by_type == c.by_type);
+  for (Degeneracy d : DegeneracyCounts::all()) CHECK(moved->nodes.counts().by_tag[d] == c.by_tag[d]);
+}
+
+TEST_CASE("penumbra skeleton --json counts nodes; --check is not built yet", "[skeleton][cli]") {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "penumbra_skeleton_cli";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "std.mtl") << "newmtl white\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0.5 0.5 0.5\nKe 1 1 1\n";
+    std::ofstream(dir / "cube.obj") << cube_on_floor();
+  }
+  std::string scene = (dir / "cube.obj").string();
+  RunResult r = run_cli("skeleton " + shell_quote(scene) + " --json");
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("\"VV\": 46") != std::string::npos);
+  CHECK(r.out.find("\"FvE\": 16") != std::string::npos);
+  CHECK(r.out.find("\"FF\": 4") != std::string::npos);
+  CHECK(r.out.find("\"total\": 66") != std::string::npos);
+  CHECK(r.out.find("\"bytes\"") != std::string::npos);
+  CHECK(r.out.find("\"seconds\"") != std::string::npos);
+  RunResult check = run_cli("skeleton " + shell_quote(scene) + " --check");
+  CHECK(check.status == 2);
+  CHECK(check.err.find("not built yet") != std::string::npos);
+}
+
+// Four thin triangles whose long edges g_i all meet the lines T1 = {y = 0, z = 0} and
+// T2 = {x = 0, z = 4}: g_i runs through A_i = (a_i, 0, 0) and B_i = (0, b_i, 4), extended by
+// B_i - A_i beyond both (so A_i and B_i are interior points). Four lines in general position have
+// exactly two transversals, and T1, T2 are transversals of these four by construction. Each meets
+// the plane of triangle i only at A_i (resp. B_i), on its edge, so both are free, tangent to thin
+// boundary edges, and reach infinity at both ends: exactly two E4 nodes on {g_1..g_4}.
+TEST_CASE("E4: the two transversals of four edges built to meet two lines", "[skeleton][nodes][e4]") {
+  const int a[4] = {1, 2, 3, -2}, bb[4] = {1, 3, -1, 2};
+  std::ostringstream obj;
+  obj << "mtllib std.mtl\n";
+  std::vector<std::pair<Point_3, Point_3>> generators;
+  for (int i = 0; i < 4; ++i) {
+    Point_3 A{a[i], 0, 0}, B{0, bb[i], 4};
+    Vector_3 g = B - A;
+    Point_3 P = A + Rational(-1) * g, Q = B + g, R = A + Rational(1, 2) * g + Vector_3{0, 0, 1};
+    generators.emplace_back(P, Q);
+    obj << "o g" << i << "\nusemtl " << (i == 0 ? "light" : "white") << "\n";
+    for (const Point_3& p : {P, Q, R})
+      obj << "v " << to_string(p.x) << ' ' << to_string(p.y) << ' ' << to_string(p.z) << "\n";
+    obj << "f -3 -2 -1\n";
+  }
+  auto b = build(obj.str());
+  check_all(*b);
+  const SkeletonScene& s = *b->skeleton;
+  std::vector<int> want;
+  for (const auto& [P, Q] : generators) {
+    int vp = -1, vq = -1;
+    for (std::size_t v = 0; v < s.vertices().size(); ++v) {
+      if (s.point(static_cast<int>(v)) == P) vp = static_cast<int>(v);
+      if (s.point(static_cast<int>(v)) == Q) vq = static_cast<int>(v);
+    }
+    want.push_back(s.edge_between(vp, vq));
+  }
+  std::sort(want.begin(), want.end());
+  std::vector<const Node*> found;
+  for (const Node& n : b->nodes.nodes())
+    if (n.edges == want) found.push_back(&n);
+  REQUIRE(found.size() == 2);
+  auto on = [](const Node& n, const Point_3& p) { return cross(lift(p) - n.point, n.direction).is_zero(); };
+  bool t1 = false, t2 = false;
+  for (const Node* n : found) {
+    CHECK(n->type == NodeType::E4);
+    CHECK(n->vertices.empty());
+    CHECK(n->lo.polygon == -1);
+    CHECK(n->hi.polygon == -1);
+    t1 = t1 || (on(*n, {0, 0, 0}) && on(*n, {1, 0, 0}));
+    t2 = t2 || (on(*n, {0, 0, 4}) && on(*n, {0, 1, 4}));
+  }
+  CHECK(t1);
+  CHECK(t2);
+}
+
+TEST_CASE("random lattice triangles: exact incidence, free segments, invariance", "[skeleton][nodes][prop]") {
+  rc::prop("nodes check independently and do not depend on the frame", [] {
+    std::ostringstream obj;
+    obj << "mtllib std.mtl\n";
+    for (int i = 0; i < 3; ++i) {
+      auto tri = *rc::gen::suchThat(rc::gen::tuple(lattice_point(3), lattice_point(3), lattice_point(3)),
+                                    [](const std::tuple<Point_3, Point_3, Point_3>& t) {
+                                      return !collinear(std::get<0>(t), std::get<1>(t), std::get<2>(t));
+                                    });
+      obj << "o t" << i << "\nusemtl " << (i == 0 ? "light" : "white") << "\n";
+      for (const Point_3& p : {std::get<0>(tri), std::get<1>(tri), std::get<2>(tri)})
+        obj << "v " << to_string(p.x) << ' ' << to_string(p.y) << ' ' << to_string(p.z) << "\n";
+      obj << "f -3 -2 -1\n";
+    }
+    LoadResult loaded = load_obj_text(obj.str(), "test.obj", standard_mtl());
+    RC_PRE(loaded.scene.has_value());
+    auto b = build(obj.str());
+    for (const Node& n : b->nodes.nodes()) check_node(*b, n);
+    RC_ASSERT(b->nodes.is_valid());
+    ExactTransform t = *exact_transform();
+    auto moved = build(transform_obj_text(obj.str(), t));
+    RC_ASSERT(moved->nodes.counts().by_type == b->nodes.counts().by_type);
+    for (Degeneracy d : DegeneracyCounts::all())
+      RC_ASSERT(moved->nodes.counts().by_tag[d] == b->nodes.counts().by_tag[d]);
+  });
+}
+
+TEST_CASE("every scene file: nodes check independently, the BVH changes nothing", "[skeleton][nodes][corpus]") {
+  std::vector<std::filesystem::path> files;
+  for (const char* dir : {"degenerate_scenes", "scenes"})
+    for (const auto& entry : std::filesystem::directory_iterator(source_path(dir)))
+      if (entry.path().extension() == ".obj") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const std::filesystem::path& file : files) {
+    LoadResult loaded = load_obj_file(file);
+    if (!loaded.scene) continue; // the corpus's bad-input scenes
+    INFO(file.filename().string());
+    Built b;
+    b.scene = std::move(*loaded.scene);
+    b.adjacency = Adjacency::build(b.scene);
+    b.skeleton = std::make_unique<SkeletonScene>(b.scene, b.adjacency);
+    b.nodes = SkeletonNodes::find(*b.skeleton);
+    check_all(b);
+    require_same_nodes(b.nodes, SkeletonNodes::find(*b.skeleton, NodeFinderOptions{false, true}));
+  }
+}
+
+// degenerate_scenes/five_edges_one_transversal.obj: the line y = z = 1/2 meets one edge of each of
+// five quads in the planes x = 0.1 .. 0.5, all thin (tangent) and nothing else: by the fewest-events
+// rule it is one node with the five edges, tagged many_edges, not C(5,4) = 5 E4 nodes.
+TEST_CASE("E5: five edges on one line are one node tagged many_edges", "[skeleton][nodes][degenerate]") {
+  LoadResult loaded = load_obj_file(source_path("degenerate_scenes/five_edges_one_transversal.obj"));
+  REQUIRE(loaded.scene);
+  Scene scene = std::move(*loaded.scene);
+  Adjacency adjacency = Adjacency::build(scene);
+  SkeletonScene s(scene, adjacency);
+  SkeletonNodes nodes = SkeletonNodes::find(s);
+  const Point_3 a{0, Rational(1, 2), Rational(1, 2)}, b{1, Rational(1, 2), Rational(1, 2)};
+  std::vector<const Node*> on_line;
+  for (const Node& n : nodes.nodes())
+    if (cross(lift(a) - n.point, n.direction).is_zero() && cross(lift(b) - n.point, n.direction).is_zero())
+      on_line.push_back(&n);
+  REQUIRE(on_line.size() == 1);
+  const Node& n = *on_line[0];
+  CHECK(n.type == NodeType::E4);
+  CHECK(n.edges.size() == 5);
+  CHECK(n.vertices.empty());
+  CHECK(std::find(n.tags.begin(), n.tags.end(), Degeneracy::many_edges) != n.tags.end());
+}

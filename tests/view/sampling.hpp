@@ -1,0 +1,108 @@
+#pragma once
+// An independent check of a visible region (tests and fuzz/fuzz_view.cpp): exact point sampling on
+// the source, each sample's visibility decided by exact segment-triangle orientation tests against
+// every other polygon, compared with membership in the region.
+#include "penumbra/exact/polygon_2.hpp"
+#include "penumbra/exact/predicates.hpp"
+#include "penumbra/scene/scene.hpp"
+#include "penumbra/view/visible_region.hpp"
+
+#include <array>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace penumbra::view_checks {
+
+inline std::string describe(const VisibleRegion& r) {
+  std::ostringstream os;
+  os << r.loops.size() << " loops\n";
+  for (const auto& loop : r.loops) {
+    for (const RegionVertex& v : loop) {
+      os << "  " << to_string(v.point) << ' ' << to_string(v.kind);
+      for (const ViewGenerator& g : v.generators) os << ' ' << to_string(g.kind) << '(' << g.polygon << ',' << g.index << ')';
+      os << '\n';
+    }
+    os << "  --\n";
+  }
+  return os.str();
+}
+
+/// Whether q (on the source's plane, whose normal's dominant axis is `axis`) is visible in the
+/// region: inside an odd number of loops (outer boundaries contain their holes). nullopt if q is on
+/// a loop's boundary.
+inline std::optional<bool> region_contains(const VisibleRegion& r, int axis, const Point_3& q3) {
+  int inside = 0;
+  Point_2 q = project(q3, axis, false);
+  for (const std::vector<Point_3>& loop : r.point_loops()) {
+    std::vector<Point_2> flat;
+    for (const Point_3& p : loop) flat.push_back(project(p, axis, false));
+    BoundedSide side = bounded_side(flat, q);
+    if (side == BoundedSide::on_boundary) return std::nullopt;
+    inside += side == BoundedSide::inside;
+  }
+  return inside % 2 == 1;
+}
+
+/// Independent occlusion test: does the open segment (p, s) meet triangle t? It meets t's plane
+/// only if p and s are strictly on opposite sides (an end in the plane, or the segment in it, is no
+/// block). nullopt when the line grazes an edge or vertex of t: the measure-zero cases the
+/// regularized region does not decide.
+inline std::optional<bool> segment_hits_triangle(const Point_3& p, const Point_3& s, const std::array<Point_3, 3>& t) {
+  Sign sp = orientation(t[0], t[1], t[2], p), ss = orientation(t[0], t[1], t[2], s);
+  if (sp == Sign::zero || ss == Sign::zero || sp == ss) return false;
+  Sign a = orientation(p, s, t[0], t[1]), b = orientation(p, s, t[1], t[2]), c = orientation(p, s, t[2], t[0]);
+  if (a == Sign::zero || b == Sign::zero || c == Sign::zero) return std::nullopt;
+  return a == b && b == c;
+}
+
+/// Compare a region with exact point sampling on the source: each sample's visibility by
+/// segment-triangle tests against every other polygon's fan triangles (scene polygons here are
+/// convex) must match membership in the region.
+struct SamplingCheck {
+  int decided = 0;
+  int mismatches = 0;
+  std::string first_mismatch;
+};
+
+inline SamplingCheck check_by_sampling(const Scene& scene, const VisibleRegion& r, int samples, unsigned seed) {
+  const Polygon& src = scene.polygons[static_cast<std::size_t>(r.source)];
+  std::vector<Point_3> s3 = scene.points_of(src);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> unit(1, 1023);
+  SamplingCheck out;
+  for (int k = 0; k < samples; ++k) {
+    // A point of the source's quad: bilinear in exact dyadic weights (all test sources are parallelograms)
+    Rational u(unit(rng), 1024), v(unit(rng), 1024);
+    u.canonicalize(); // GMP's arithmetic requires lowest terms
+    v.canonicalize();
+    Point_3 s = s3[0] + u * (s3[1] - s3[0]) + v * (s3[3] - s3[0]);
+    std::optional<bool> blocked = false;
+    for (std::size_t b = 0; b < scene.polygons.size() && blocked && !*blocked; ++b) {
+      if (static_cast<int>(b) == r.source) continue;
+      std::vector<Point_3> pts = scene.points_of(scene.polygons[b]);
+      for (std::size_t i = 1; i + 1 < pts.size(); ++i) {
+        std::optional<bool> hit = segment_hits_triangle(r.viewpoint, s, {pts[0], pts[i], pts[i + 1]});
+        if (!hit) {
+          blocked = std::nullopt;
+          break;
+        }
+        if (*hit) {
+          blocked = true;
+          break;
+        }
+      }
+    }
+    std::optional<bool> visible = region_contains(r, dominant_axis(src.normal), s);
+    if (!blocked || !visible) continue;
+    ++out.decided;
+    if (*visible == *blocked && out.mismatches++ == 0)
+      out.first_mismatch = "sample " + to_string(s) + (*blocked ? " is blocked" : " is not blocked") +
+                           " but the region says otherwise\n" + describe(r);
+  }
+  return out;
+}
+
+} // namespace penumbra::view_checks
