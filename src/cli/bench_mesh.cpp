@@ -4,7 +4,8 @@
 // alone, and points at random leaves (each a new level). Memory is the growth of glibc's heap in use
 // (mallinfo2: uordblks + hblkhd) while the hierarchy is built, divided by its leaves: every byte the
 // hierarchy, its CGAL triangulations and their GMP numbers hold, and nothing else (the bench
-// allocates nothing else meanwhile).
+// allocates nothing else meanwhile). Under AddressSanitizer, whose allocator glibc's counters do not
+// see, the same figure comes from the sanitizer's own count of allocated bytes.
 #include "bench.hpp"
 #include "commands.hpp"
 
@@ -15,6 +16,17 @@
 #include <nlohmann/json.hpp>
 
 #include <malloc.h>
+
+#if defined(__SANITIZE_ADDRESS__)
+#define PENUMBRA_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PENUMBRA_ASAN 1
+#endif
+#endif
+#ifdef PENUMBRA_ASAN
+#include <sanitizer/allocator_interface.h>
+#endif
 
 #include <chrono>
 #include <iostream>
@@ -28,8 +40,12 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 std::size_t heap_in_use() {
+#ifdef PENUMBRA_ASAN
+  return __sanitizer_get_current_allocated_bytes();
+#else
   struct mallinfo2 mi = mallinfo2();
   return mi.uordblks + mi.hblkhd;
+#endif
 }
 
 struct Case {
