@@ -1,6 +1,7 @@
 // Lines through four lines (E4 nodes, paper sec. 2), exactly with one square root.
 #include "penumbra/exact/lines_through_four.hpp"
 
+#include "exact/e4_checks.hpp"
 #include "support/generators.hpp"
 
 #include <catch2/catch.hpp>
@@ -21,8 +22,8 @@ using penumbra::test::lattice_point;
 namespace {
 
 using Kind = E4Result::Kind;
-
-PluckerLine line_of(const E4Generator& g) { return PluckerLine::through(g.p, g.q); }
+using e4_checks::klein_discriminant_sign;
+using e4_checks::line_of;
 
 // Whether the transversal is the rational line through a and b
 bool is_line(const E4Line& t, const Point_3& a, const Point_3& b) {
@@ -32,19 +33,8 @@ bool is_line(const E4Line& t, const Point_3& a, const Point_3& b) {
 
 // Every reported transversal meets all four generators, exactly, where it says it does
 void check_meets_all(const E4Result& r, const std::array<E4Generator, 4>& g) {
-  for (const E4Line& t : r.lines) {
-    RC_ASSERT(!t.direction.is_zero());
-    for (std::size_t i = 0; i < 4; ++i) {
-      RC_ASSERT(side(t, line_of(g[i])) == Sign::zero);
-      RC_ASSERT(t.t[i].has_value() == t.meets[i].has_value());
-      if (t.meets[i]) {
-        RC_ASSERT(cross(*t.meets[i] - t.point, t.direction).is_zero());                // on the transversal
-        RC_ASSERT(cross(*t.meets[i] - lift(g[i].p), lift(g[i].q - g[i].p)).is_zero()); // on generator i
-      } else {
-        RC_ASSERT(cross(t.direction, lift(g[i].q - g[i].p)).is_zero()); // parallel: meets at infinity
-      }
-    }
-  }
+  std::string problem = e4_checks::meets_all_problem(r, g);
+  if (!problem.empty()) RC_FAIL(problem);
 }
 
 QuadraticPoint_3 transform(const ExactTransform& x, const QuadraticPoint_3& p) {
@@ -66,54 +56,6 @@ rc::Gen<E4Generator> lattice_generator() {
 
 std::array<E4Generator, 4> four_lattice_generators() {
   return {*lattice_generator(), *lattice_generator(), *lattice_generator(), *lattice_generator()};
-}
-
-// An independent count (Teller & Hohmeyer): the transversals are the real points of the Klein
-// quadric d·m = 0 on the null space of the four linear conditions side(L, L_i) = d·m_i + m·d_i = 0.
-// With a 2-dimensional null space spanned by U, V, the quadric on U + sV has discriminant
-// B(U,V)² - Q(U)Q(V); its sign counts the lines as f's discriminant does. nullopt when the null space
-// is larger or the quadric vanishes on it.
-std::optional<Sign> klein_discriminant_sign(const std::array<E4Generator, 4>& g) {
-  std::array<std::array<Rational, 6>, 4> rows;
-  for (std::size_t i = 0; i < 4; ++i) {
-    PluckerLine l = line_of(g[i]);
-    rows[i] = {l.m.x, l.m.y, l.m.z, l.d.x, l.d.y, l.d.z};
-  }
-  // Reduced row echelon form
-  std::array<int, 4> pivot{};
-  std::size_t rank = 0;
-  for (int col = 0; col < 6 && rank < 4; ++col) {
-    std::size_t r = rank;
-    while (r < 4 && sgn(rows[r][static_cast<std::size_t>(col)]) == 0) ++r;
-    if (r == 4) continue;
-    std::swap(rows[r], rows[rank]);
-    Rational inv = 1 / rows[rank][static_cast<std::size_t>(col)];
-    for (Rational& x : rows[rank]) x *= inv;
-    for (std::size_t o = 0; o < 4; ++o) {
-      if (o == rank || sgn(rows[o][static_cast<std::size_t>(col)]) == 0) continue;
-      Rational factor = rows[o][static_cast<std::size_t>(col)];
-      for (std::size_t c = 0; c < 6; ++c) rows[o][c] -= factor * rows[rank][c];
-    }
-    pivot[rank++] = col;
-  }
-  if (rank != 4) return std::nullopt;
-  // Null space basis from the two free columns
-  std::array<std::array<Rational, 6>, 2> basis{};
-  std::size_t n = 0;
-  for (int col = 0; col < 6; ++col) {
-    if (std::find(pivot.begin(), pivot.end(), col) != pivot.end()) continue;
-    basis[n][static_cast<std::size_t>(col)] = 1;
-    for (std::size_t r = 0; r < 4; ++r)
-      basis[n][static_cast<std::size_t>(pivot[r])] = -rows[r][static_cast<std::size_t>(col)];
-    ++n;
-  }
-  auto bilinear = [](const std::array<Rational, 6>& x, const std::array<Rational, 6>& y) {
-    Rational b = x[0] * y[3] + x[1] * y[4] + x[2] * y[5] + y[0] * x[3] + y[1] * x[4] + y[2] * x[5];
-    return Rational(b / 2);
-  };
-  Rational qu = bilinear(basis[0], basis[0]), qv = bilinear(basis[1], basis[1]), b = bilinear(basis[0], basis[1]);
-  if (sgn(qu) == 0 && sgn(qv) == 0 && sgn(b) == 0) return std::nullopt;
-  return sign_of(b * b - qu * qv);
 }
 
 } // namespace
