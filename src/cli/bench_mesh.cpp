@@ -97,7 +97,9 @@ std::vector<std::pair<Point_2, Point_2>> long_segments(int count, std::mt19937_6
   while (static_cast<int>(out.size()) < count) {
     int s0 = sdist(rng), s1 = sdist(rng);
     if (s0 == s1) continue;
-    out.emplace_back(on_side(s0), on_side(s1));
+    Point_2 a = on_side(s0); // sequenced: argument order would differ between compilers
+    Point_2 b = on_side(s1);
+    out.emplace_back(std::move(a), std::move(b));
   }
   return out;
 }
