@@ -51,6 +51,12 @@ T weight(const Rational& w) {
   else
     return static_cast<T>(to_real(w));
 }
+/// Channel k of field f interpolated linearly over the corners c with barycentric weights w.
+template <class T>
+T interpolate(const VertexField<T>& f, const std::array<VertexId, 3>& c, const std::array<Rational, 3>& w,
+              std::size_t k) {
+  return weight<T>(w[0]) * f.at(c[0], k) + weight<T>(w[1]) * f.at(c[1], k) + weight<T>(w[2]) * f.at(c[2], k);
+}
 inline void check_field(const HierarchicalTriangulation& h, std::size_t size, std::size_t channels) {
   if (channels == 0 || size != h.vertex_count() * channels)
     throw std::invalid_argument("push-pull: the field does not hold `channels` values for every vertex");
@@ -67,11 +73,7 @@ VertexField<T> delta_from_values(const HierarchicalTriangulation& h, const Verte
     if (home[v] == h.root()) continue;
     std::array<Rational, 3> w = barycentric(h, home[v], h.vertex(v).position);
     const auto& c = h.corners(home[v]);
-    for (std::size_t k = 0; k < b.channels; ++k) {
-      T interp = detail::weight<T>(w[0]) * b.at(c[0], k) + detail::weight<T>(w[1]) * b.at(c[1], k) +
-                 detail::weight<T>(w[2]) * b.at(c[2], k);
-      d.at(v, k) = b.at(v, k) - interp;
-    }
+    for (std::size_t k = 0; k < b.channels; ++k) d.at(v, k) = b.at(v, k) - detail::interpolate(b, c, w, k);
   }
   return d;
 }
@@ -92,11 +94,7 @@ VertexField<T> push(const HierarchicalTriangulation& h, const VertexField<T>& de
     if (home[v] == h.root()) continue;
     std::array<Rational, 3> w = barycentric(h, home[v], h.vertex(v).position);
     const auto& c = h.corners(home[v]);
-    for (std::size_t k = 0; k < b.channels; ++k) {
-      T interp = detail::weight<T>(w[0]) * b.at(c[0], k) + detail::weight<T>(w[1]) * b.at(c[1], k) +
-                 detail::weight<T>(w[2]) * b.at(c[2], k);
-      b.at(v, k) = interp + delta.at(v, k);
-    }
+    for (std::size_t k = 0; k < b.channels; ++k) b.at(v, k) = detail::interpolate(b, c, w, k) + delta.at(v, k);
   }
   return b;
 }
