@@ -29,8 +29,8 @@ penumbra_module(io
 
 penumbra_module(skeleton
   SOURCES skeleton/skeleton_scene.cpp skeleton/tangency.cpp skeleton/line_trace.cpp skeleton/node.cpp
-          skeleton/node_finder.cpp
-  DEPS penumbra_exact penumbra_scene)
+          skeleton/node_finder.cpp skeleton/point_view.cpp
+  DEPS penumbra_exact penumbra_scene penumbra_view)
 penumbra_module(view
   SOURCES view/box_tree.cpp view/visible_region.cpp
   DEPS penumbra_exact penumbra_scene)
@@ -38,7 +38,7 @@ penumbra_module(view
 penumbra_module(formfactor
   SOURCES formfactor/contour.cpp formfactor/contour_mpfr.cpp formfactor/ray_caster.cpp
           formfactor/point_query.cpp formfactor/contour_real.cpp
-  DEPS penumbra_exact penumbra_scene penumbra_view Boost::headers ${MPFR_LIBRARY} embree)
+  DEPS penumbra_exact penumbra_scene penumbra_view penumbra_skeleton Boost::headers ${MPFR_LIBRARY} embree)
 
 penumbra_module(radiosity
   SOURCES radiosity/tone_map.cpp radiosity/shaft.cpp radiosity/hsa91.cpp

@@ -10,6 +10,7 @@ add_executable(penumbra_tests
   exact/test_plucker.cpp
   exact/test_lines_through_four.cpp
   skeleton/test_nodes.cpp
+  skeleton/test_point_view.cpp
   scene/test_loader.cpp
   scene/test_bad_input.cpp
   scene/test_contacts.cpp

@@ -50,13 +50,14 @@ nlohmann::ordered_json describe(const FfOptions& o, const ReceiverPoint& at, con
   if (!r.value.text.empty() && o.precision != "double") j["ff_digits"] = r.value.text;
   if (o.precision != "double") j["difference_from_double"] = r.value.difference_from_double;
   j["clipped_by_receiver_plane"] = r.value.clipped;
-  if (method.kind == FormFactorMethod::Kind::exact) {
+  if (method.kind == FormFactorMethod::Kind::exact || method.kind == FormFactorMethod::Kind::skeleton) {
     j["region_vertices"] = r.region_vertices;
     j["vertex_kinds"] = {{"source_vertex", r.vertex_kinds[0]},
                          {"blocker_vertex", r.vertex_kinds[1]},
                          {"edge_crossing", r.vertex_kinds[2]},
                          {"degenerate", r.vertex_kinds[3]}};
     j["blockers"] = r.blockers;
+    if (method.kind == FormFactorMethod::Kind::skeleton) j["arcs"] = r.arcs;
   }
   nlohmann::ordered_json tags = nlohmann::ordered_json::object();
   for (Degeneracy d : DegeneracyCounts::all())
@@ -69,8 +70,6 @@ int run_ff(const FfOptions& o) {
   // Check the options before loading anything
   std::optional<FormFactorMethod> method = FormFactorMethod::parse(o.method);
   if (!method) bad_option("--method", "'" + o.method + "' is not one of exact, skeleton, unoccluded, rays:N (N in 1..10^8)");
-  if (method->kind == FormFactorMethod::Kind::skeleton)
-    bad_option("--method", "the skeleton method is not built yet (issue 6); use exact");
   std::optional<Precision> precision = parse_precision(o.precision);
   if (!precision) bad_option("--precision", "'" + o.precision + "' is not double or mpfr:BITS (BITS in 16..100000)");
   if (!precision->is_double() && method->kind == FormFactorMethod::Kind::rays)

@@ -1,7 +1,9 @@
 #include "penumbra/formfactor/point_query.hpp"
 
 #include "penumbra/formfactor/ray_caster.hpp"
+#include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/scene.hpp"
+#include "penumbra/skeleton/point_view.hpp"
 
 #include <charconv>
 #include <chrono>
@@ -34,8 +36,33 @@ std::string FormFactorMethod::name() const {
   return "?";
 }
 
+struct FormFactorQueries::Skeleton {
+  Adjacency adjacency;
+  std::unique_ptr<SkeletonScene> scene;
+  std::unique_ptr<PointViewer> viewer;
+};
+
 FormFactorQueries::FormFactorQueries(const Scene& scene) : m_scene(&scene), m_viewer(scene) {}
 FormFactorQueries::~FormFactorQueries() = default;
+
+const FormFactorQueries::Skeleton& FormFactorQueries::skeleton() const {
+  if (!m_skeleton) {
+    auto s = std::make_unique<Skeleton>();
+    s->adjacency = Adjacency::build(*m_scene);
+    s->scene = std::make_unique<SkeletonScene>(*m_scene, s->adjacency);
+    s->viewer = std::make_unique<PointViewer>(*s->scene);
+    m_skeleton = std::move(s);
+  }
+  return *m_skeleton;
+}
+
+std::vector<VisibleRegion> FormFactorQueries::skeleton_regions(int source_number, const Point_3& p) const {
+  const Skeleton& sk = skeleton();
+  PointView view = sk.viewer->view(p);
+  std::vector<VisibleRegion> out;
+  for (int part : parts_of(source_number)) out.push_back(sk.viewer->visible_region(view, part));
+  return out;
+}
 
 std::vector<int> FormFactorQueries::parts_of(int number) const {
   std::vector<int> parts;
@@ -55,8 +82,6 @@ PointFormFactor FormFactorQueries::evaluate(int source_number, const ReceiverPoi
   std::vector<int> parts = parts_of(source_number);
   if (parts.empty()) throw std::invalid_argument("no polygon numbered " + std::to_string(source_number));
   if (at.n.is_zero()) throw std::invalid_argument("the receiver's normal is zero");
-  if (method.kind == FormFactorMethod::Kind::skeleton)
-    throw std::invalid_argument("the skeleton method is not built yet (issue 6); use exact");
 
   PointFormFactor out;
   auto start = std::chrono::steady_clock::now();
@@ -71,13 +96,20 @@ PointFormFactor FormFactorQueries::evaluate(int source_number, const ReceiverPoi
     }
   } else {
     // The contour formula over each part's visible region (or the whole part)
+    std::optional<PointView> skeleton_view;
+    if (method.kind == FormFactorMethod::Kind::skeleton) skeleton_view = skeleton().viewer->view(at.p);
     for (int part : parts) {
       const Polygon& poly = m_scene->polygons[static_cast<std::size_t>(part)];
       Region3 region;
       region.plane_point = m_scene->vertices[static_cast<std::size_t>(poly.vertices[0])];
       region.normal = poly.normal;
-      if (method.kind == FormFactorMethod::Kind::exact) {
-        VisibleRegion view = m_viewer.visible_region(part, at.p);
+      if (method.kind == FormFactorMethod::Kind::exact || method.kind == FormFactorMethod::Kind::skeleton) {
+        VisibleRegion view = skeleton_view ? skeleton().viewer->visible_region(*skeleton_view, part)
+                                           : m_viewer.visible_region(part, at.p);
+        if (skeleton_view) {
+          auto it = skeleton_view->arcs_of.find(part);
+          if (it != skeleton_view->arcs_of.end()) out.arcs += it->second.size();
+        }
         region.loops = view.point_loops();
         out.region_vertices += view.vertex_count();
         std::array<int, 4> kinds = view.kind_counts();

@@ -361,26 +361,7 @@ VisibleRegion ExactViewer::visible_region(int source, const Point_3& p) const {
         return vertex_positions.count(e.first) > 0 || vertex_positions.count(e.second) > 0;
       });
       std::size_t nvtx = vertex_positions.size(), nedge = edge_lines.size() + static_cast<std::size_t>(plane_lines);
-      std::sort(rv.generators.begin(), rv.generators.end(), [](const ViewGenerator& a, const ViewGenerator& b) {
-        return std::tie(a.kind, a.polygon, a.index) < std::tie(b.kind, b.polygon, b.index);
-      });
-      // Classify: one vertex alone, or two edges alone, is generic; anything else coincides
-      if (nvtx == 1 && nedge == 0) {
-        bool is_source = std::any_of(rv.generators.begin(), rv.generators.end(), [](const ViewGenerator& g) {
-          return g.kind == ViewGenerator::Kind::source_vertex;
-        });
-        rv.kind = is_source ? RegionVertexKind::source_vertex : RegionVertexKind::blocker_vertex;
-      } else if (nvtx == 0 && nedge == 2) {
-        rv.kind = RegionVertexKind::edge_crossing;
-      } else {
-        rv.kind = RegionVertexKind::degenerate;
-        if (nvtx >= 2) rv.tags.push_back(Degeneracy::aligned_vertices);
-        if (nvtx == 0 && nedge >= 3) rv.tags.push_back(Degeneracy::many_edges);
-        if (nvtx >= 1 && nedge >= 1) rv.tags.push_back(Degeneracy::grazing);
-        if (plane_lines > 0) rv.tags.push_back(Degeneracy::touching);
-        std::sort(rv.tags.begin(), rv.tags.end());
-        rv.tags.erase(std::unique(rv.tags.begin(), rv.tags.end()), rv.tags.end());
-      }
+      classify_region_vertex(rv, nvtx, nedge, plane_lines);
       loop.push_back(std::move(rv));
     }
     region.loops.push_back(std::move(loop));
@@ -441,6 +422,28 @@ bool VisibleRegion::is_valid(std::ostream* why) const {
     }
   }
   return true;
+}
+
+void classify_region_vertex(RegionVertex& rv, std::size_t vertices, std::size_t edges, int plane_lines) {
+  std::sort(rv.generators.begin(), rv.generators.end(), [](const ViewGenerator& a, const ViewGenerator& b) {
+    return std::tie(a.kind, a.polygon, a.index) < std::tie(b.kind, b.polygon, b.index);
+  });
+  rv.generators.erase(std::unique(rv.generators.begin(), rv.generators.end()), rv.generators.end());
+  rv.tags.clear();
+  // One vertex alone, or two edges alone, is generic; anything else coincides
+  if (vertices == 1 && edges == 0) {
+    bool is_source = std::any_of(rv.generators.begin(), rv.generators.end(),
+                                 [](const ViewGenerator& g) { return g.kind == ViewGenerator::Kind::source_vertex; });
+    rv.kind = is_source ? RegionVertexKind::source_vertex : RegionVertexKind::blocker_vertex;
+  } else if (vertices == 0 && edges == 2) {
+    rv.kind = RegionVertexKind::edge_crossing;
+  } else {
+    rv.kind = RegionVertexKind::degenerate;
+    if (vertices >= 2) rv.tags.push_back(Degeneracy::aligned_vertices);
+    if (vertices == 0 && edges >= 3) rv.tags.push_back(Degeneracy::many_edges);
+    if (vertices >= 1 && edges >= 1) rv.tags.push_back(Degeneracy::grazing);
+    if (plane_lines > 0) rv.tags.push_back(Degeneracy::touching);
+  }
 }
 
 } // namespace penumbra

@@ -32,9 +32,6 @@ TEST_CASE("commands not built yet say so and exit 2", "[cli]") {
     CHECK(r.status == 2);
     CHECK(r.err.find("not built yet") != std::string::npos);
   }
-  RunResult ff = run_cli("ff " + scene + " --source 1 --at 278,0,279.5 --normal 0,1,0 --method skeleton");
-  CHECK(ff.status == 2);
-  CHECK(ff.err.find("not built yet") != std::string::npos);
 }
 
 TEST_CASE("check on the Cornell box", "[cli][cornell]") {

@@ -139,7 +139,6 @@ TEST_CASE("ff: bad arguments name the problem and exit 2", "[cli][ff]") {
       {"--source 0 --at 0,0,0 --normal 0,0,1 --points " + shell_quote(bad_csv.string()), "give either"},
       {"--source 0 --at 0,0,0 --normal 0,0,1 --method rays:0", "--method"},
       {"--source 0 --at 0,0,0 --normal 0,0,1 --method bogus", "--method"},
-      {"--source 0 --at 0,0,0 --normal 0,0,1 --method skeleton", "not built yet"},
       {"--source 0 --at 0,0,0 --normal 0,0,1 --precision mpfr:1", "--precision"},
       {"--source 0 --at 0,0,0 --normal 0,0,1 --precision quad", "--precision"},
       {"--source 0 --at 0,0,0 --normal 0,0,1 --method rays:10 --precision mpfr:128", "double only"},
@@ -160,6 +159,24 @@ TEST_CASE("ff: bad arguments name the problem and exit 2", "[cli][ff]") {
   RunResult missing = run_cli("ff /no/such/scene.obj --source 0 --at 0,0,0 --normal 0,0,1");
   CHECK(missing.status == 2);
   CHECK(missing.err.find("[unreadable_file]") != std::string::npos);
+}
+
+TEST_CASE("ff --method skeleton agrees with --method exact", "[cli][ff][skeleton]") {
+  // The Cornell box: a floor point in the tall block's penumbra, one in full light, a floor corner: the
+  // skeleton's region and the exact clipping region give the same form factor.
+  std::string scene = source_path("scenes/cornell_box.obj");
+  for (const char* at : {"--at 350,0,250 --normal 0,1,0", "--at 400,0,100 --normal 0,1,0", "--at 556,0,559.2 --normal -1,0,0"}) {
+    RunResult exact = run_cli("ff " + scene + " --source 1 " + at + " --method exact");
+    RunResult skel = run_cli("ff " + scene + " --source 1 " + at + " --method skeleton");
+    INFO(at << "\n" << exact.err << skel.err);
+    REQUIRE(exact.status == 0);
+    REQUIRE(skel.status == 0);
+    nlohmann::json a = nlohmann::json::parse(exact.out), b = nlohmann::json::parse(skel.out);
+    CHECK(b["method"] == "skeleton");
+    CHECK(b["ff"].get<double>() == Approx(a["ff"].get<double>()).margin(1e-12));
+    CHECK(b["region_vertices"] == a["region_vertices"]);
+    CHECK(b.contains("arcs"));
+  }
 }
 
 TEST_CASE("bench ff writes its table, CSV and plot; rays converge", "[cli][ff][bench]") {

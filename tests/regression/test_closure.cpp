@@ -6,6 +6,8 @@
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/obj_loader.hpp"
 
+#include "support/scene_files.hpp"
+
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
@@ -24,17 +26,6 @@ Rational parse(const nlohmann::json& j) {
   return p.value;
 }
 
-/// The scene with every polygon turned to face p (one-sided sources, two-sided closure).
-Scene facing(const Scene& s, const Point_3& p) {
-  Scene t = s;
-  for (Polygon& poly : t.polygons) {
-    const Point_3& v0 = t.vertices[static_cast<std::size_t>(poly.vertices[0])];
-    if (sgn(dot(poly.normal, p - v0)) >= 0) continue;
-    std::reverse(poly.vertices.begin(), poly.vertices.end());
-    poly.normal = -poly.normal;
-  }
-  return t;
-}
 
 } // namespace
 
@@ -53,7 +44,7 @@ TEST_CASE("form factors from closure points of closed corpus scenes sum to 1", "
     for (const nlohmann::json& c : expect["closure_points"]) {
       Point_3 p{parse(c["point"][0]), parse(c["point"][1]), parse(c["point"][2])};
       Vector_3 n{parse(c["normal"][0]), parse(c["normal"][1]), parse(c["normal"][2])};
-      Scene s = facing(*lr.scene, p);
+      Scene s = test::facing(*lr.scene, p);
       REQUIRE(s.is_valid(&std::cerr));
       FormFactorQueries queries(s);
       double sum = 0;

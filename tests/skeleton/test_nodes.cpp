@@ -5,9 +5,11 @@
 #include "penumbra/skeleton/node_finder.hpp"
 #include "penumbra/skeleton/tangency.hpp"
 
+#include "support/build_kind.hpp"
 #include "support/generators.hpp"
 #include "support/obj_transform.hpp"
 #include "support/run.hpp"
+#include "support/scene_files.hpp"
 #include "support/scene_text.hpp"
 
 #include <catch2/catch.hpp>
@@ -430,12 +432,12 @@ TEST_CASE("random lattice triangles: exact incidence, free segments, invariance"
 }
 
 TEST_CASE("every scene file: nodes check independently, the BVH changes nothing", "[skeleton][nodes][corpus]") {
-  std::vector<std::filesystem::path> files;
-  for (const char* dir : {"degenerate_scenes", "scenes"})
-    for (const auto& entry : std::filesystem::directory_iterator(source_path(dir)))
-      if (entry.path().extension() == ".obj") files.push_back(entry.path());
-  std::sort(files.begin(), files.end());
-  for (const std::filesystem::path& file : files) {
+  std::vector<std::filesystem::path> files = corpus_obj_files();
+  // Under ASan the no-BVH re-run (every face tested for every candidate line) takes minutes; there
+  // it covers every sixth scene, and the optimised builds cover all of them.
+  const std::size_t reference_stride = sanitized_build ? 6 : 1;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::filesystem::path& file = files[i];
     LoadResult loaded = load_obj_file(file);
     if (!loaded.scene) continue; // the corpus's bad-input scenes
     INFO(file.filename().string());
@@ -445,7 +447,8 @@ TEST_CASE("every scene file: nodes check independently, the BVH changes nothing"
     b.skeleton = std::make_unique<SkeletonScene>(b.scene, b.adjacency);
     b.nodes = SkeletonNodes::find(*b.skeleton);
     check_all(b);
-    require_same_nodes(b.nodes, SkeletonNodes::find(*b.skeleton, NodeFinderOptions{false, true}));
+    if (i % reference_stride == 0)
+      require_same_nodes(b.nodes, SkeletonNodes::find(*b.skeleton, NodeFinderOptions{false, true}));
   }
 }
 

@@ -24,7 +24,7 @@ class RayCaster;
 struct FormFactorMethod {
   enum class Kind {
     exact,      ///< exact visible region (view module) + contour formula
-    skeleton,   ///< the visible region from the Visibility Skeleton (issue 6; not built yet)
+    skeleton,   ///< the visible region read from the point's Visibility Skeleton arcs (skeleton/point_view.hpp)
     unoccluded, ///< contour formula on the whole source, no visibility
     rays,       ///< Embree shadow rays, jittered stratified samples (`rays:N`)
   };
@@ -46,15 +46,16 @@ struct ReceiverPoint {
 struct PointFormFactor {
   FormFactorValue value;          ///< F at the chosen precision (the sum over the source's parts)
   double seconds = 0;             ///< wall time of this query (view + formula, or rays)
-  std::size_t region_vertices = 0; ///< exact: vertices of the visible region(s)
-  std::array<int, 4> vertex_kinds{}; ///< exact: count per RegionVertexKind
-  int blockers = 0;               ///< exact: polygons that removed part of the source
+  std::size_t region_vertices = 0; ///< exact, skeleton: vertices of the visible region(s)
+  std::array<int, 4> vertex_kinds{}; ///< exact, skeleton: count per RegionVertexKind
+  int blockers = 0;               ///< exact: polygons that removed part of the source; skeleton: polygons whose edges bound it
+  std::size_t arcs = 0;           ///< skeleton: arcs of the point's view bounding the source
   DegeneracyCounts degeneracies;  ///< region vertices' tags, plus the formula's position tags
   int rays = 0, blocked = 0;      ///< rays: shadow rays cast and found blocked
 };
 
-/// Answers queries against one scene. Builds the exact viewer (triangulation, BVH) at once and the
-/// Embree scene on the first ray query.
+/// Answers queries against one scene. Builds the exact viewer (triangulation, BVH) at once, the
+/// skeleton's scene on the first skeleton query and the Embree scene on the first ray query.
 class FormFactorQueries {
 public:
   explicit FormFactorQueries(const Scene& scene);
@@ -65,16 +66,22 @@ public:
   std::vector<int> parts_of(int number) const;
 
   /// F from the point to the source polygon numbered `source_number`.
-  /// Throws std::invalid_argument for an unknown source, a zero normal, or Kind::skeleton.
+  /// Throws std::invalid_argument for an unknown source or a zero normal.
   PointFormFactor evaluate(int source_number, const ReceiverPoint& at, const FormFactorMethod& method,
                            Precision precision = {}, std::uint64_t seed = 0) const;
 
   /// The exact visible regions of each part from p (what Kind::exact integrates).
   std::vector<VisibleRegion> regions(int source_number, const Point_3& p) const;
 
+  /// The visible regions of each part from p read from the skeleton (what Kind::skeleton integrates).
+  std::vector<VisibleRegion> skeleton_regions(int source_number, const Point_3& p) const;
+
 private:
+  struct Skeleton;
+  const Skeleton& skeleton() const;
   const Scene* m_scene;
   ExactViewer m_viewer;
+  mutable std::unique_ptr<Skeleton> m_skeleton;
   mutable std::unique_ptr<RayCaster> m_rays;
 };
 

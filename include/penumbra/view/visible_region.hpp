@@ -55,6 +55,14 @@ struct RegionVertex {
   std::vector<Degeneracy> tags;          ///< for degenerate vertices: which coincidence (enum order)
 };
 
+/// Sort and deduplicate rv's generators, then set its kind and tags from what the stabbing line
+/// meets: `vertices` distinct vertex positions, `edges` distinct edge lines and creases (including the
+/// `plane_lines` lines where a blocker's plane crosses the source's). One vertex alone, or two edges
+/// alone, is generic; anything else is degenerate: aligned_vertices (two or more vertices),
+/// many_edges (three or more edges, no vertex), grazing (a vertex and an edge), touching (a plane
+/// line). Shared by the exact viewer and the skeleton's point views.
+void classify_region_vertex(RegionVertex& rv, std::size_t vertices, std::size_t edges, int plane_lines);
+
 /// The visible part of a source from a point: loops on the source's plane, outer boundaries
 /// counter-clockwise about the source's normal, holes clockwise (so the contour formula adds them).
 struct VisibleRegion {

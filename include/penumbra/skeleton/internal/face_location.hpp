@@ -1,0 +1,55 @@
+#pragma once
+// Where a point of a face's plane lies relative to the face: exact 2D winding with the dominant axis
+// dropped (shared by the line trace and the point view).
+
+#include "penumbra/skeleton/internal/exact3.hpp"
+#include "penumbra/skeleton/skeleton_scene.hpp"
+
+#include <type_traits>
+
+namespace penumbra::internal {
+
+template <class N>
+int compare_n(const N& a, const N& b) {
+  return sign_int(N(a - b));
+}
+
+/// Where a point of a face's plane lies relative to the face (2D, dropping the dominant axis).
+struct Location {
+  enum class Kind { outside, inside, on_vertex, on_edge } kind = Kind::outside;
+  int index = 0; ///< the vertex or side (vertices[index] -> vertices[index+1]) of the face
+};
+
+template <class P>
+Location locate_in_face(const SkeletonScene& s, const SkeletonFace& face, const P& x) {
+  using N = std::decay_t<decltype(x.x)>;
+  using L = Exact3<N>;
+  int u = (face.axis + 1) % 3, w = (face.axis + 2) % 3;
+  const N &xu = L::coord(x, u), &xw = L::coord(x, w);
+  std::size_t n = face.vertices.size();
+  int winding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point_3 &a3 = s.point(face.vertices[i]), &b3 = s.point(face.vertices[(i + 1) % n]);
+    const Rational &au = Exact3<Rational>::coord(a3, u), &aw = Exact3<Rational>::coord(a3, w);
+    const Rational &bu = Exact3<Rational>::coord(b3, u), &bw = Exact3<Rational>::coord(b3, w);
+    Rational du = bu - au, dw = bw - aw;
+    // Orientation of x relative to a -> b
+    int o = sign_int(N(N(du) * (xw - N(aw)) - N(dw) * (xu - N(au))));
+    int ya = compare_n(N(aw), xw), yb = compare_n(N(bw), xw);
+    if (o == 0) {
+      int xa = compare_n(N(au), xu), xb = compare_n(N(bu), xu);
+      if (xa == 0 && ya == 0) return {Location::Kind::on_vertex, static_cast<int>(i)};
+      if (xb == 0 && yb == 0) return {Location::Kind::on_vertex, static_cast<int>((i + 1) % n)};
+      if (xa * xb <= 0 && ya * yb <= 0) return {Location::Kind::on_edge, static_cast<int>(i)};
+    }
+    // Winding number with half-open edges
+    if (ya <= 0) {
+      if (yb > 0 && o > 0) ++winding;
+    } else if (yb <= 0 && o < 0) {
+      --winding;
+    }
+  }
+  return {winding != 0 ? Location::Kind::inside : Location::Kind::outside, 0};
+}
+
+} // namespace penumbra::internal
