@@ -17,9 +17,15 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 file(READ ${PROJECT_SOURCE_DIR}/scenes/cornell_box.obj CORNELL_OBJ)
 file(READ ${PROJECT_SOURCE_DIR}/scenes/cornell_box.mtl CORNELL_MTL)
 configure_file(scene/cornell_box.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/cornell_box.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/scenes/furnished_room.obj ${PROJECT_SOURCE_DIR}/scenes/furnished_room.mtl)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/furnished_room.obj FURNISHED_OBJ)
+file(READ ${PROJECT_SOURCE_DIR}/scenes/furnished_room.mtl FURNISHED_MTL)
+configure_file(scene/furnished_room.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/furnished_room.cpp @ONLY)
 
 penumbra_module(scene
-  SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/cornell_box.cpp scene/diagnostic.cpp scene/scene.cpp scene/obj_loader.cpp scene/polygon_split.cpp
+  SOURCES ${CMAKE_CURRENT_BINARY_DIR}/generated/cornell_box.cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/furnished_room.cpp
+          scene/diagnostic.cpp scene/scene.cpp scene/obj_loader.cpp scene/polygon_split.cpp
           scene/adjacency.cpp scene/contacts.cpp scene/check.cpp
   DEPS penumbra_exact OpenMeshCore CGAL::CGAL)
 
@@ -29,7 +35,7 @@ penumbra_module(io
 
 penumbra_module(skeleton
   SOURCES skeleton/skeleton_scene.cpp skeleton/tangency.cpp skeleton/line_trace.cpp skeleton/node.cpp
-          skeleton/node_finder.cpp skeleton/point_view.cpp
+          skeleton/node_finder.cpp skeleton/point_view.cpp skeleton/check.cpp
   DEPS penumbra_exact penumbra_scene penumbra_view)
 penumbra_module(view
   SOURCES view/box_tree.cpp view/visible_region.cpp
@@ -57,7 +63,7 @@ add_library(penumbra INTERFACE)
 target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
   penumbra_skeleton)
 
-add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/skeleton.cpp cli/not_built.cpp)
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/not_built.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

@@ -9,15 +9,16 @@
 namespace penumbra::cli {
 
 void register_bench(CLI::App& app, Outcome& outcome) {
-  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, solve, mesh (built); predicates, skeleton (not built yet)");
+  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, solve, mesh, skeleton (built); predicates (not built yet)");
   static BenchOptions options;
   auto* opts = &options;
-  cmd->add_option("NAME", opts->name, "Benchmark name: ff, solve or mesh")->required();
+  cmd->add_option("NAME", opts->name, "Benchmark name: ff, solve, mesh or skeleton")->required();
   cmd->add_flag("--json", opts->json, "Print the results as JSON instead of a table");
   cmd->add_option("--out", opts->out, "Folder for the CSV files and plots")->capture_default_str();
   cmd->add_option("--points", opts->points, "Receiver points")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the point and ray sampling")->capture_default_str();
   cmd->add_option("--scene", opts->scene, "Scene (default: the Cornell box)")->capture_default_str();
+  cmd->add_option("--copies", opts->copies, "bench skeleton: furnished rooms, comma-separated counts")->capture_default_str();
   cmd->callback([&outcome, opts] {
     if (opts->name == "ff") {
       std::filesystem::create_directories(opts->out);
@@ -28,10 +29,13 @@ void register_bench(CLI::App& app, Outcome& outcome) {
     } else if (opts->name == "mesh") {
       std::filesystem::create_directories(opts->out);
       outcome.code = bench_mesh(*opts);
-    } else if (opts->name == "predicates" || opts->name == "skeleton") {
+    } else if (opts->name == "skeleton") {
+      std::filesystem::create_directories(opts->out);
+      outcome.code = bench_skeleton(*opts);
+    } else if (opts->name == "predicates") {
       outcome.code = not_built(("bench " + opts->name).c_str(), "its module has not landed yet");
     } else {
-      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, solve, mesh; later predicates, skeleton)\n";
+      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, solve, mesh, skeleton; later predicates)\n";
       outcome.code = bad_input;
     }
   });

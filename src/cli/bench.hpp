@@ -1,6 +1,7 @@
 #pragma once
 // Options shared by the benchmarks of `penumbra bench`, and one entry point per benchmark.
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -10,6 +11,7 @@ struct BenchOptions {
   std::string name;
   std::string out = "bench-out";
   std::string scene; ///< empty: the embedded Cornell box
+  std::string copies = "1,2,4"; ///< bench skeleton: how many furnished rooms, comma-separated
   int points = 200;
   std::uint64_t seed = 1;
   bool json = false;
@@ -26,5 +28,12 @@ int bench_solve(const BenchOptions& options);
 /// Insertion throughput (points/s, segments/s) and memory per leaf triangle of the hierarchical
 /// triangulation (paper sec. 3.1). Returns an exit code.
 int bench_mesh(const BenchOptions& options);
+
+/// The Visibility Skeleton (nodes, vertex links, checker) over the furnished room replicated
+/// `options.copies` times: time, memory, violations. Returns an exit code.
+int bench_skeleton(const BenchOptions& options);
+
+/// Bytes of heap in use (glibc's mallinfo2, or the sanitizer's count under ASan).
+std::size_t heap_in_use();
 
 } // namespace penumbra::cli

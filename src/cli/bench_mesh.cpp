@@ -39,14 +39,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::size_t heap_in_use() {
-#ifdef PENUMBRA_ASAN
-  return __sanitizer_get_current_allocated_bytes();
-#else
-  struct mallinfo2 mi = mallinfo2();
-  return mi.uordblks + mi.hblkhd;
-#endif
-}
 
 struct Case {
   std::string name;
@@ -246,6 +238,15 @@ int bench_mesh(const BenchOptions& o) {
               << c.depth << " | " << static_cast<long>(c.bytes_per_leaf) << " |\n";
   std::cout << "\nwrote " << o.out << "/bench_mesh.csv and " << o.out << "/mesh_hierarchy.svg\n";
   return 0;
+}
+
+std::size_t heap_in_use() {
+#ifdef PENUMBRA_ASAN
+  return __sanitizer_get_current_allocated_bytes();
+#else
+  struct mallinfo2 mi = mallinfo2();
+  return mi.uordblks + mi.hblkhd;
+#endif
 }
 
 } // namespace penumbra::cli

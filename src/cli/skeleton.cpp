@@ -1,9 +1,11 @@
-// penumbra skeleton SCENE [--json] [--check]: the nodes of the Visibility Skeleton (issue 6, item 2):
-// counts by node type and by degeneracy tag, bytes and seconds. Arcs and the checker come later.
+// penumbra skeleton SCENE [--json] [--check]: the Visibility Skeleton (issue 6): its nodes, counted by
+// type and degeneracy tag, and the links of every scene vertex (its EV arcs, per polygon), with bytes
+// and seconds. --check runs the consistency checker (skeleton/check.hpp): exit 3 on a violation.
 #include "commands.hpp"
 
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/obj_loader.hpp"
+#include "penumbra/skeleton/check.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,12 +18,15 @@ namespace penumbra::cli {
 namespace {
 
 struct SkeletonOptions {
-  std::string scene;
+  std::string scene, predicates = "exact";
   bool json = false, check = false;
 };
 
 int run_skeleton(const SkeletonOptions& o) {
-  if (o.check) return not_built("skeleton --check", "issue 6, item 5: the consistency checker needs the arcs");
+  if (o.predicates != "exact" && o.predicates != "inexact")
+    throw InputError(FileLoc{"penumbra skeleton", 0, 0}, "bad_option",
+                     "--predicates: '" + o.predicates + "' is not exact or inexact");
+  Predicates predicates = o.predicates == "exact" ? Predicates::exact : Predicates::inexact;
   auto t0 = std::chrono::steady_clock::now();
   Scene scene = load_scene(o.scene);
   Adjacency adjacency = Adjacency::build(scene);
@@ -29,7 +34,13 @@ int run_skeleton(const SkeletonOptions& o) {
   SkeletonScene sk(scene, adjacency);
   SkeletonNodes nodes = SkeletonNodes::find(sk);
   auto t2 = std::chrono::steady_clock::now();
-  double load = std::chrono::duration<double>(t1 - t0).count(), build = std::chrono::duration<double>(t2 - t1).count();
+  PointViewer viewer(sk, predicates);
+  VertexLinkCheck links = check_vertex_links(viewer);
+  auto t3 = std::chrono::steady_clock::now();
+  std::vector<std::string> violations = check_nodes(nodes);
+  violations.insert(violations.end(), links.violations.begin(), links.violations.end());
+  double load = std::chrono::duration<double>(t1 - t0).count(), build = std::chrono::duration<double>(t2 - t1).count(),
+         link_seconds = std::chrono::duration<double>(t3 - t2).count();
 
   const NodeCounts& c = nodes.counts();
   nlohmann::ordered_json types = nlohmann::ordered_json::object(), tags = nlohmann::ordered_json::object();
@@ -38,16 +49,20 @@ int run_skeleton(const SkeletonOptions& o) {
   if (o.json) {
     nlohmann::ordered_json j;
     j["scene"] = o.scene;
+    j["predicates"] = o.predicates;
     j["polygons"] = scene.polygons.size();
     j["vertices"] = sk.vertices().size();
     j["edges"] = sk.edges().size();
     j["nodes"] = {{"total", c.total()}, {"by_type", types}};
-    j["arcs"] = nullptr; // not built yet (issue 6, item 2, next step)
+    j["arcs"] = {{"ev_vertex_links", links.arcs}, {"vertex_links", links.vertices}, {"polygon_links", links.links},
+                 {"creases", viewer.creases().size()}};
+    if (o.check) j["violations"] = violations;
     j["degeneracies"] = tags;
     j["e4_infinite_families"] = c.e4_infinite_families;
     j["bytes"] = nodes.bytes();
     const std::array<double, 4>& ph = nodes.phase_seconds();
-    j["seconds"] = {{"load", load}, {"nodes", build}, {"vv", ph[0]}, {"face", ph[1]}, {"vee", ph[2]}, {"e4", ph[3]}};
+    j["seconds"] = {{"load", load}, {"nodes", build}, {"vv", ph[0]}, {"face", ph[1]}, {"vee", ph[2]}, {"e4", ph[3]},
+                    {"vertex_links", link_seconds}};
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   } else {
     std::cout << "penumbra skeleton: " << o.scene << '\n';
@@ -55,11 +70,18 @@ int run_skeleton(const SkeletonOptions& o) {
               << sk.edges().size() << '\n';
     std::cout << "  nodes    " << c.total() << ':';
     for (NodeType t : all_node_types) std::cout << ' ' << to_string(t) << ' ' << c[t];
-    std::cout << "\n  arcs     not built yet\n  degeneracies:";
+    std::cout << "\n  arcs     " << links.arcs << " EV arcs in the links of " << links.vertices << " vertices to "
+              << links.links << " (vertex, polygon) pairs; " << viewer.creases().size() << " creases\n  degeneracies:";
     for (Degeneracy d : DegeneracyCounts::all())
       if (c.by_tag[d] > 0) std::cout << ' ' << to_string(d) << ' ' << c.by_tag[d];
     std::cout << "\n  E4 families with infinitely many lines " << c.e4_infinite_families << '\n';
-    std::cout << "  bytes    " << nodes.bytes() << "\n  seconds  " << build << " (load " << load << ")\n";
+    std::cout << "  bytes    " << nodes.bytes() << "\n  seconds  " << build << " nodes, " << link_seconds
+              << " vertex links (load " << load << ")\n";
+    if (o.check) std::cout << "  check    " << violations.size() << " violations\n";
+  }
+  if (o.check && !violations.empty()) {
+    for (const std::string& v : violations) std::cerr << "penumbra skeleton --check: " << o.scene << ": " << v << '\n';
+    return 3;
   }
   return ok;
 }
@@ -71,7 +93,10 @@ void register_skeleton(CLI::App& app, Outcome& outcome) {
   auto* cmd = app.add_subcommand("skeleton", "Build the Visibility Skeleton; counts nodes, arcs, degeneracies");
   cmd->add_option("SCENE", options.scene, "OBJ scene file")->required();
   cmd->add_flag("--json", options.json, "Machine-readable output");
-  cmd->add_flag("--check", options.check, "Run the consistency checker (exit 3 on a violation; not built yet)");
+  cmd->add_option("--predicates", options.predicates,
+                  "exact, or inexact: the vertex links' predicates in double, to measure what exactness buys")
+      ->capture_default_str();
+  cmd->add_flag("--check", options.check, "Run the consistency checker (exit 3 on a violation)");
   cmd->callback([&outcome] { outcome.code = run_skeleton(options); });
 }
 

@@ -3,6 +3,7 @@
 #include "penumbra/skeleton/internal/face_location.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <compare>
 #include <set>
 #include <stdexcept>
@@ -38,6 +39,57 @@ Vector_3 canonical_line(const Vector_3& v) {
 
 std::array<double, 3> to_doubles(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 std::array<double, 3> to_doubles(const Vector_3& v) { return {to_real(v.x), to_real(v.y), to_real(v.z)}; }
+
+/// The sign of m·(q - p) from the rounded coordinates when the rounding cannot change it, else 2
+/// (undecided: compute exactly). Each input is within a relative 2^-53 of the exact value; the
+/// evaluation adds at most 4 more roundings per term, so the error stays below 9·2^-53·S with
+/// S = Σ |m_i| (|q_i| + |p_i|); 1e-15·S is above that. Tiny S (underflow) is left undecided.
+int filtered_sign(const std::array<double, 3>& m, const std::array<double, 3>& q, const std::array<double, 3>& p) {
+  double v = 0, bound = 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    v += m[i] * (q[i] - p[i]);
+    bound += std::abs(m[i]) * (std::abs(q[i]) + std::abs(p[i]));
+  }
+  if (!(bound > 1e-290) || !std::isfinite(bound)) return 2;
+  bound *= 1e-15;
+  return v > bound ? 1 : v < -bound ? -1 : 2;
+}
+
+/// Differences q - p of rounded points and their magnitudes |q_i| + |p_i| (error scale).
+struct RoundedDiff {
+  std::array<double, 3> d, mag;
+};
+RoundedDiff rounded_diff(const std::array<double, 3>& q, const std::array<double, 3>& p) {
+  RoundedDiff r;
+  for (std::size_t i = 0; i < 3; ++i) {
+    r.d[i] = q[i] - p[i];
+    r.mag[i] = std::abs(q[i]) + std::abs(p[i]);
+  }
+  return r;
+}
+
+/// w × r is certainly not zero (from rounded inputs; a few roundings per term, bounded by 1e-14 of
+/// the magnitudes' products). False: undecided.
+bool surely_not_parallel(const RoundedDiff& w, const RoundedDiff& r) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    std::size_t j = (i + 1) % 3, k = (i + 2) % 3;
+    double c = w.d[j] * r.d[k] - w.d[k] * r.d[j];
+    double bound = 1e-14 * (w.mag[j] * r.mag[k] + w.mag[k] * r.mag[j]);
+    if (bound > 1e-290 && std::isfinite(bound) && std::abs(c) > bound) return true;
+  }
+  return false;
+}
+
+/// det(a, b, c) is certainly not zero (same reasoning). False: undecided.
+bool surely_not_coplanar(const RoundedDiff& a, const RoundedDiff& b, const RoundedDiff& c) {
+  double det = a.d[0] * (b.d[1] * c.d[2] - b.d[2] * c.d[1]) - a.d[1] * (b.d[0] * c.d[2] - b.d[2] * c.d[0]) +
+               a.d[2] * (b.d[0] * c.d[1] - b.d[1] * c.d[0]);
+  double bound = a.mag[0] * (b.mag[1] * c.mag[2] + b.mag[2] * c.mag[1]) +
+                 a.mag[1] * (b.mag[0] * c.mag[2] + b.mag[2] * c.mag[0]) +
+                 a.mag[2] * (b.mag[0] * c.mag[1] + b.mag[1] * c.mag[0]);
+  bound *= 1e-14;
+  return bound > 1e-290 && std::isfinite(bound) && std::abs(det) > bound;
+}
 
 /// Exact rational bounding box of a face.
 struct ExactBox {
@@ -199,9 +251,11 @@ std::vector<ChainSegment> canonical_chain(const std::vector<ChainSegment>& segme
     delta[hi] -= orient;
   }
   std::vector<ChainSegment> out;
-  for (const auto& [key, delta] : lines) {
+  for (const auto& line : lines) {
+    const LineKey& key = line.first;
+    const std::map<Rational, int>& delta = line.second;
     Rational uu = dot(key.u, key.u);
-    auto at = [&](const Rational& param) {
+    auto at = [&key, &uu](const Rational& param) {
       Rational k = param / uu;
       return Point_3{0, 0, 0} + (key.foot + k * key.u);
     };
@@ -233,7 +287,8 @@ std::vector<ChainSegment> canonical_chain(const std::vector<std::vector<Point_3>
 // ---------------------------------------------------------------------------------------------
 // The viewer
 
-PointViewer::PointViewer(const SkeletonScene& scene) : m_scene(&scene), m_creases(find_creases(scene)) {
+PointViewer::PointViewer(const SkeletonScene& scene, Predicates predicates)
+    : m_scene(&scene), m_predicates(predicates), m_creases(find_creases(scene)) {
   for (std::size_t e = 0; e < scene.edges().size(); ++e) {
     const SkeletonEdge& edge = scene.edges()[e];
     m_segments.push_back({scene.point(edge.v0), scene.point(edge.v1), edge.faces, static_cast<int>(e)});
@@ -248,6 +303,9 @@ PointViewer::PointViewer(const SkeletonScene& scene) : m_scene(&scene), m_crease
   }
   std::sort(m_points.begin(), m_points.end(), LessXYZ{});
   m_points.erase(std::unique(m_points.begin(), m_points.end()), m_points.end());
+  for (const Point_3& p : m_points) m_points_d.push_back(to_doubles(p));
+  for (std::size_t v = 0; v < scene.vertices().size(); ++v) m_vertices_d.push_back(to_doubles(scene.point(static_cast<int>(v))));
+  for (const Segment& seg : m_segments) m_segments_d.push_back({to_doubles(seg.a), to_doubles(seg.b)});
 }
 
 PointView PointViewer::view(const Point_3& P) const {
@@ -256,15 +314,28 @@ PointView PointViewer::view(const Point_3& P) const {
   PointView out;
   out.viewpoint = P;
 
+  const bool inexact = m_predicates == Predicates::inexact;
+  auto ddot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  auto dsub = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
+  };
+  auto dsign = [](double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; };
+  const std::array<double, 3> pd = to_doubles(P);
   std::vector<int> front(faces.size());
   std::vector<Rational> offset(faces.size()); // n·(origin - P)
+  std::vector<double> offset_d(faces.size());
+  std::vector<std::array<double, 3>> normal_d(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) {
     offset[f] = dot(faces[f].normal, faces[f].origin - P);
-    front[f] = -sign(offset[f]);
+    normal_d[f] = to_doubles(faces[f].normal);
+    offset_d[f] = ddot(normal_d[f], dsub(to_doubles(faces[f].origin), pd));
+    front[f] = inexact ? -dsign(offset_d[f]) : -sign(offset[f]);
   }
   std::vector<int> all_faces(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) all_faces[f] = static_cast<int>(f);
-  std::array<double, 3> pd = to_doubles(P), c = s.centre();
+  std::array<double, 3> c = s.centre();
   double dist2 = 0;
   for (int k = 0; k < 3; ++k) dist2 += (pd[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]) *
                                       (pd[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]);
@@ -284,6 +355,13 @@ PointView PointViewer::view(const Point_3& P) const {
     frame.b1 = m_segments[static_cast<std::size_t>(group[0])].a - P;
     if (frame.b1.is_zero()) frame.b1 = m_segments[static_cast<std::size_t>(group[0])].b - P;
     frame.b2 = cross(m, frame.b1);
+    const std::array<double, 3> b1d = to_doubles(frame.b1), b2d = to_doubles(frame.b2);
+    // In inexact mode directions are ordered by coordinates computed in double
+    auto xy_of = [&](const Vector_3& d) {
+      if (!inexact) return frame.of(d);
+      std::array<double, 3> dd = to_doubles(d);
+      return std::pair<Rational, Rational>{Rational(ddot(dd, b1d)), Rational(ddot(dd, b2d))};
+    };
 
     // Spans of the plane's segments, counter-clockwise, less than a half turn
     struct Span {
@@ -293,7 +371,7 @@ PointView PointViewer::view(const Point_3& P) const {
     std::vector<Span> spans;
     for (int g : group) {
       const Segment& seg = m_segments[static_cast<std::size_t>(g)];
-      std::pair<Rational, Rational> a = frame.of(seg.a - P), b = frame.of(seg.b - P);
+      std::pair<Rational, Rational> a = xy_of(seg.a - P), b = xy_of(seg.b - P);
       if (sgn(cross2(a, b)) < 0) std::swap(a, b);
       spans.push_back({a, b, g});
     }
@@ -311,16 +389,34 @@ PointView PointViewer::view(const Point_3& P) const {
     std::vector<Dir> dirs;
     auto consider = [&](const Vector_3& d) {
       if (d.is_zero()) return; // a segment through P: its lines through P are in every plane
-      std::pair<Rational, Rational> xy = frame.of(d);
+      std::pair<Rational, Rational> xy = xy_of(d);
       if (in_closed_span(xy)) dirs.push_back({d, std::move(xy)});
     };
-    for (const Point_3& q : m_points) {
-      Vector_3 w = q - P;
+    std::array<double, 3> md = to_doubles(m);
+    for (std::size_t i = 0; i < m_points.size(); ++i) {
+      if (inexact) {
+        if (ddot(md, dsub(m_points_d[i], pd)) == 0) consider(m_points[i] - P);
+        continue;
+      }
+      if (filtered_sign(md, m_points_d[i], pd) != 2) continue; // off the plane
+      Vector_3 w = m_points[i] - P;
       if (!w.is_zero() && sign(dot(m, w)) == 0) consider(w);
     }
-    for (const Segment& seg : m_segments) {
-      Rational sa = dot(m, seg.a - P), sb = dot(m, seg.b - P);
-      if (sign(sa) * sign(sb) >= 0) continue;
+    for (std::size_t i = 0; i < m_segments.size(); ++i) {
+      const Segment& seg = m_segments[i];
+      Rational sa, sb;
+      if (inexact) {
+        if (dsign(ddot(md, dsub(m_segments_d[i][0], pd))) * dsign(ddot(md, dsub(m_segments_d[i][1], pd))) >= 0) continue;
+        sa = dot(m, seg.a - P);
+        sb = dot(m, seg.b - P);
+        if (sa == sb) continue;
+      } else {
+        int fa = filtered_sign(md, m_segments_d[i][0], pd), fb = filtered_sign(md, m_segments_d[i][1], pd);
+        if (fa != 2 && fb != 2 && fa * fb > 0) continue; // both ends strictly on one side
+        sa = dot(m, seg.a - P);
+        sb = dot(m, seg.b - P);
+        if (sign(sa) * sign(sb) >= 0) continue;
+      }
       Rational lam = sa / (sa - sb);
       Point_3 x = seg.a + lam * (seg.b - seg.a);
       consider(x - P);
@@ -340,7 +436,7 @@ PointView PointViewer::view(const Point_3& P) const {
       const Dir &d1 = dirs[k], &d2 = dirs[(k + 1) % dirs.size()];
       if (sgn(cross2(d1.xy, d2.xy)) <= 0) continue; // a half turn or more: no span holds it
       Vector_3 mid = d1.d + d2.d;
-      std::pair<Rational, Rational> mxy = frame.of(mid);
+      std::pair<Rational, Rational> mxy = xy_of(mid);
       std::vector<int> arc_edges;
       for (const Span& sp : spans)
         if (sgn(cross2(sp.from, mxy)) > 0 && sgn(cross2(mxy, sp.to)) > 0)
@@ -354,11 +450,19 @@ PointView PointViewer::view(const Point_3& P) const {
       std::vector<int> near_faces;
       for (int f : candidates) {
         const SkeletonFace& face = faces[static_cast<std::size_t>(f)];
-        if (sign(offset[static_cast<std::size_t>(f)]) == 0) continue; // plane through P: meets its lines only at P
+        std::size_t fi = static_cast<std::size_t>(f);
+        double nd_d = 0, t_d = 0;
+        if (inexact) {
+          nd_d = ddot(normal_d[fi], to_doubles(mid));
+          if (offset_d[fi] == 0 || nd_d == 0) continue;
+          t_d = offset_d[fi] / nd_d;
+          if (t_d <= 0) continue;
+        }
+        if (sign(offset[fi]) == 0) continue; // plane through P: meets its lines only at P
         Rational nd = dot(face.normal, mid);
         if (sign(nd) == 0) continue;
-        Rational t = offset[static_cast<std::size_t>(f)] / nd;
-        if (sign(t) <= 0) continue;
+        Rational t = offset[fi] / nd;
+        if (!inexact && sign(t) <= 0) continue;
         Point_3 x = P + t * mid;
         Location loc = locate_in_face(s, face, x);
         if (loc.kind == Location::Kind::outside) continue;
@@ -375,6 +479,10 @@ PointView PointViewer::view(const Point_3& P) const {
           sides = inward > 0 ? 2u : 1u;
         }
         Rational rate = -t * dot(face.normal, m) / nd;
+        if (inexact) { // keys in double
+          t = Rational(t_d);
+          rate = Rational(-t_d * ddot(normal_d[fi], md) / nd_d);
+        }
         contacts.push_back({f, t, rate, sides});
       }
 
@@ -485,8 +593,11 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
       rv.point = A;
       Vector_3 r = A - P;
       Rational rr = dot(r, r);
+      std::array<double, 3> pd = to_doubles(P);
+      RoundedDiff rd = rounded_diff(to_doubles(A), pd);
       std::set<Point_3, LessXYZ> vertex_positions;
       for (std::size_t v = 0; v < s.vertices().size(); ++v) {
+        if (surely_not_parallel(rounded_diff(m_vertices_d[v], pd), rd)) continue;
         Vector_3 w = s.point(static_cast<int>(v)) - P;
         if (!cross(w, r).is_zero()) continue;
         Rational wr = dot(w, r);
@@ -502,7 +613,10 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
         vertex_positions.insert(s.point(static_cast<int>(v)));
       }
       int edges = 0, plane_lines = 0;
-      for (const Segment& seg : m_segments) {
+      for (std::size_t i = 0; i < m_segments.size(); ++i) {
+        const Segment& seg = m_segments[i];
+        if (surely_not_coplanar(rounded_diff(m_segments_d[i][0], pd), rounded_diff(m_segments_d[i][1], pd), rd))
+          continue;
         if (vertex_positions.count(seg.a) || vertex_positions.count(seg.b)) continue;
         Vector_3 ea = seg.a - P, ab = seg.b - seg.a;
         Vector_3 me = cross(ea, seg.b - P);

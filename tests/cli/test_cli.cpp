@@ -27,11 +27,25 @@ TEST_CASE("usage errors exit 2", "[cli]") {
 
 TEST_CASE("commands not built yet say so and exit 2", "[cli]") {
   std::string scene = source_path("scenes/cornell_box.obj");
-  for (const char* cmd : {"skeleton --check ", "solve --method vdhr "}) {
+  for (const char* cmd : {"solve --method vdhr "}) {
     RunResult r = run_cli(std::string(cmd) + scene);
     CHECK(r.status == 2);
     CHECK(r.err.find("not built yet") != std::string::npos);
   }
+}
+
+TEST_CASE("skeleton --check: exit 0 when consistent, 3 with each violation named", "[cli][skeleton]") {
+  std::string scene = source_path("degenerate_scenes/edge_on_plane.obj");
+  RunResult good = run_cli("skeleton --check " + scene);
+  CHECK(good.status == 0);
+  CHECK(good.out.find("check    0 violations") != std::string::npos);
+  // The same links with the predicates decided in double break (what exactness buys)
+  RunResult loose = run_cli("skeleton --check --predicates inexact " + scene);
+  CHECK(loose.status == 3);
+  CHECK(loose.err.find("edge_on_plane.obj: vertex ") != std::string::npos);
+  RunResult bad = run_cli("skeleton --predicates sloppy " + scene);
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--predicates") != std::string::npos);
 }
 
 TEST_CASE("check on the Cornell box", "[cli][cornell]") {

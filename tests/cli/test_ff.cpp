@@ -1,7 +1,10 @@
 // `penumbra ff` and `penumbra bench ff` as a user meets them: values against closed forms, the
 // methods agreeing, JSON lines, and every kind of bad argument named with exit code 2.
 #include "formfactor/closed_forms.hpp"
+#include "support/build_kind.hpp"
 #include "support/run.hpp"
+
+#include "penumbra/scene/furnished_room.hpp"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -194,5 +197,40 @@ TEST_CASE("bench ff writes its table, CSV and plot; rays converge", "[cli][ff][b
   CHECK(error.at("rays:10000") < 0.01);
   CHECK(j["max_abs_difference_double_vs_mpfr256"].get<double>() < 1e-15);
   CHECK(run_cli("bench nonsense").status == 2);
-  CHECK(run_cli("bench skeleton").err.find("not built yet") != std::string::npos);
+}
+
+TEST_CASE("bench skeleton: replicated rooms, no violations, exact copies", "[cli][skeleton][bench]") {
+  fs::path out = scratch("bench_skeleton");
+  // Two rooms take minutes under ASan: there the bench runs one
+  RunResult r = run_cli(std::string("bench skeleton --copies ") + (sanitized_build ? "1" : "1,2") + " --json --out " +
+                        shell_quote(out.string()));
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  REQUIRE(j.size() == (sanitized_build ? 1u : 2u));
+  CHECK(fs::exists(out / "bench_skeleton.csv"));
+  CHECK(fs::exists(out / "bench_skeleton_memory.svg"));
+  // Two disjoint copies: exactly twice the polygons, vertices and edges
+  if (j.size() == 2)
+    for (const char* k : {"polygons", "vertices", "edges"}) CHECK(j[1][k].get<int>() == 2 * j[0][k].get<int>());
+  // The embedded room is the file
+  CHECK(std::string(penumbra::furnished_room_obj_text()) == slurp(source_path("scenes/furnished_room.obj")));
+  CHECK(std::string(penumbra::furnished_room_mtl_text()) == slurp(source_path("scenes/furnished_room.mtl")));
+  penumbra::Scene four = penumbra::replicate(penumbra::furnished_room(), 4, penumbra::Vector_3{5, 0, 0});
+  CHECK(four.is_valid());
+  CHECK(four.polygons.size() == 4 * penumbra::furnished_room().polygons.size());
+  for (const nlohmann::json& row : j) {
+    CHECK(row["violations"] == 0);
+    CHECK(row["ev_arcs"].get<int>() > 0);
+  }
+  // One room: the same nodes as `penumbra skeleton` finds in scenes/furnished_room.obj
+  RunResult sk = run_cli("skeleton --json " + shell_quote(source_path("scenes/furnished_room.obj")));
+  REQUIRE(sk.status == 0);
+  CHECK(nlohmann::json::parse(sk.out)["nodes"]["total"] == j[0]["nodes"]);
+  for (const char* bad : {"0", "1,x", "", "65"}) {
+    RunResult b = run_cli(std::string("bench skeleton --copies '") + bad + "' --out " + shell_quote(out.string()));
+    INFO(bad << ": " << b.err);
+    CHECK(b.status == 2);
+    CHECK(b.err.find("--copies") != std::string::npos);
+  }
 }

@@ -6,6 +6,7 @@
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/check.hpp"
+#include "support/build_kind.hpp"
 #include "support/generators.hpp"
 #include "support/obj_transform.hpp"
 #include "support/run.hpp"
@@ -588,6 +589,30 @@ TEST_CASE("penumbra check --json meets every degenerate scene's expectations", "
       check_against(x, observe(j), false);
     }
   }
+}
+
+TEST_CASE("penumbra skeleton --check passes on every degenerate scene and scene file", "[regression][degenerate][skeleton]") {
+  // The consistency checker (skeleton/check.hpp): nodes, and every vertex's links. Under ASan every
+  // third scene (the optimised builds run them all).
+  std::vector<fs::path> files = corpus_scenes();
+  for (const char* name : {"cornell_box.obj", "furnace_box.obj", "furnished_room.obj"})
+    files.push_back(fs::path(PENUMBRA_SOURCE_DIR) / "scenes" / name);
+  std::size_t stride = test::sanitized_build ? 3 : 1;
+  int passed = 0;
+  for (std::size_t i = 0; i < files.size(); i += stride) {
+    const fs::path& obj = files[i];
+    Expectation x = obj.parent_path().filename() == "scenes" ? Expectation{} : parse_expectation(expectation_file(obj));
+    if (!x.errors.empty()) continue; // scenes that must fail to load
+    test::RunResult run = test::run_cli("skeleton --check --json " + test::shell_quote(obj.string()));
+    INFO(obj.filename().string() << "\nstderr:\n" << run.err);
+    CHECK(run.status == 0);
+    Json j;
+    REQUIRE_NOTHROW(j = Json::parse(run.out));
+    CHECK(j["violations"].empty());
+    CHECK(j["arcs"]["vertex_links"].get<int>() > 0);
+    ++passed;
+  }
+  CHECK(passed >= (test::sanitized_build ? 14 : 40));
 }
 
 TEST_CASE("a named mirror and a named rotation of the corpus change nothing", "[regression][degenerate]") {

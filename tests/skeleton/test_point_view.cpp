@@ -6,10 +6,14 @@
 #include "penumbra/formfactor/contour.hpp"
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/obj_loader.hpp"
+#include "penumbra/skeleton/check.hpp"
 #include "penumbra/skeleton/point_view.hpp"
 #include "penumbra/view/visible_region.hpp"
 
 #include "support/build_kind.hpp"
+#include "support/generators.hpp"
+#include "support/obj_transform.hpp"
+#include "support/run.hpp"
 #include "support/scene_files.hpp"
 
 #include <catch2/catch.hpp>
@@ -23,8 +27,6 @@ using namespace penumbra;
 using namespace penumbra::test;
 
 namespace {
-
-std::filesystem::path source_path(const std::string& rel) { return std::filesystem::path(PENUMBRA_SOURCE_DIR) / rel; }
 
 struct Setup {
   Scene scene;
@@ -387,4 +389,99 @@ TEST_CASE("skeleton views equal exact views from random lattice points", "[skele
     }
     RC_TAG(seen == 0 ? "sees nothing" : "sees something");
   });
+}
+
+TEST_CASE("point views are invariant under exact motions", "[skeleton][view][prop]") {
+  // Integer translations, signed axis permutations (90-degree rotations and mirrors) and scaling by
+  // powers of two: the view of every polygon from the image of a vertex is the image of its view,
+  // with the same number of arcs. (Not the Cornell box: its non-planar faces are split into
+  // triangles along a diagonal that depends on the vertex order, which a mirror reverses.)
+  struct Original {
+    std::filesystem::path path;
+    std::string text;
+    std::unique_ptr<Setup> setup;
+  };
+  std::vector<Original> originals;
+  for (const char* f : {"scenes/furnace_box.obj", "degenerate_scenes/edge_on_plane.obj",
+                        "degenerate_scenes/crossing_quads.obj", "degenerate_scenes/box_in_box_resting.obj",
+                        "degenerate_scenes/light_in_ceiling_hole.obj", "degenerate_scenes/aligned_vertices_four.obj"}) {
+    Original o;
+    o.path = source_path(f);
+    o.text = slurp(o.path);
+    o.setup = setup(o.path);
+    originals.push_back(std::move(o));
+  }
+  rc::prop("same views, same arc counts", [&] {
+    const Original& o = originals[*rc::gen::inRange<std::size_t>(0, originals.size())];
+    ExactTransform t = *exact_transform();
+    std::filesystem::path dir = o.path.parent_path();
+    LoadResult moved_load = load_obj_text(transform_obj_text(o.text, t), o.path.string(),
+                                          [&](const std::string& name) -> std::optional<std::string> {
+                                            return slurp(dir / name);
+                                          });
+    RC_ASSERT(moved_load.scene.has_value());
+    Scene moved = std::move(*moved_load.scene);
+    Adjacency adjacency = Adjacency::build(moved);
+    SkeletonScene skeleton(moved, adjacency);
+    PointViewer viewer(skeleton);
+    const Scene& scene = o.setup->scene;
+    RC_ASSERT(moved.polygons.size() == scene.polygons.size());
+    for (const Polygon& poly : scene.polygons) RC_ASSERT(poly.part == 0); // no split faces
+    for (int k = 0; k < 3; ++k) {
+      const Point_3& P = scene.vertices[*rc::gen::inRange<std::size_t>(0, scene.vertices.size())];
+      PointView a = o.setup->viewer->view(P), b = viewer.view(t(P));
+      for (std::size_t q = 0; q < scene.polygons.size(); ++q) {
+        auto ia = a.arcs_of.find(static_cast<int>(q));
+        auto ib = b.arcs_of.find(static_cast<int>(q));
+        RC_ASSERT((ia == a.arcs_of.end()) == (ib == b.arcs_of.end()));
+        if (ia != a.arcs_of.end()) RC_ASSERT(ia->second.size() == ib->second.size());
+        std::vector<ChainSegment> image;
+        for (const ChainSegment& c : canonical_chain(o.setup->viewer->visible_region(a, static_cast<int>(q)).point_loops()))
+          image.push_back(t.is_mirror() ? ChainSegment{t(c.b), t(c.a)} : ChainSegment{t(c.a), t(c.b)});
+        std::vector<ChainSegment> want = canonical_chain(image),
+                                  got = canonical_chain(viewer.visible_region(b, static_cast<int>(q)).point_loops());
+        if (want != got)
+          RC_LOG() << o.path.filename().string() << " vertex " << to_string(P) << " polygon " << q << " mirror "
+                   << t.is_mirror() << "\nimage of the view:\n"
+                   << describe(want) << "view of the image:\n"
+                   << describe(got);
+        RC_ASSERT(want == got);
+      }
+    }
+  });
+}
+
+TEST_CASE("inexact predicates: equal on small integers, broken on the degenerate corpus", "[skeleton][view]") {
+  // With small integer coordinates every double product and sum here is exact, so deciding the
+  // predicates in double changes nothing.
+  const char* text = "mtllib std.mtl\no floor\nusemtl white\nv 0 0 0\nv 8 0 0\nv 8 0 8\nv 0 0 8\nf 1 4 3 2\n"
+                     "o light\nusemtl light\nv 2 6 2\nv 6 6 2\nv 6 6 6\nv 2 6 6\nf 5 6 7 8\n"
+                     "o blocker\nusemtl white\nv 1 3 3\nv 5 3 1\nv 4 3 7\nf 9 11 10\n";
+  LoadResult loaded = load_obj_text(text, "small.obj", [](const std::string&) -> std::optional<std::string> {
+    return "newmtl white\nKd 0.5 0.5 0.5\nnewmtl light\nKd 0.5 0.5 0.5\nKe 1 1 1\n";
+  });
+  REQUIRE(loaded.scene);
+  Scene scene = std::move(*loaded.scene);
+  Adjacency adjacency = Adjacency::build(scene);
+  SkeletonScene skeleton(scene, adjacency);
+  PointViewer exact(skeleton), inexact(skeleton, Predicates::inexact);
+  int nonempty = 0;
+  for (int x = 0; x <= 8; x += 2)
+    for (int z = 0; z <= 8; z += 2) {
+      Point_3 P{x, 0, z};
+      PointView a = exact.view(P), b = inexact.view(P);
+      CHECK(check_point_view(inexact, b).empty());
+      for (std::size_t q = 0; q < scene.polygons.size(); ++q) {
+        std::vector<ChainSegment> ca = canonical_chain(exact.visible_region(a, static_cast<int>(q)).point_loops());
+        CHECK(ca == canonical_chain(inexact.visible_region(b, static_cast<int>(q)).point_loops()));
+        nonempty += ca.empty() ? 0 : 1;
+      }
+    }
+  CHECK(nonempty > 20);
+  // Decimal coordinates written to be degenerate: in double, points fall off the planes they lie in
+  auto s = setup(source_path("degenerate_scenes/edge_on_plane.obj"));
+  PointViewer loose(*s->skeleton, Predicates::inexact);
+  VertexLinkCheck c = check_vertex_links(loose);
+  CHECK_FALSE(c.violations.empty());
+  CHECK(check_vertex_links(*s->viewer).violations.empty());
 }

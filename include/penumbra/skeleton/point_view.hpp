@@ -67,11 +67,16 @@ struct ChainSegment {
 std::vector<ChainSegment> canonical_chain(const std::vector<ChainSegment>& segments);
 std::vector<ChainSegment> canonical_chain(const std::vector<std::vector<Point_3>>& loops);
 
+/// How the view's predicates are decided: exactly, or (to measure what exactness buys) in double
+/// from rounded coordinates: plane sides, piercing, angular order, hit parameters and the order of
+/// hits. Constructions stay exact, so inexact views are compared with exact ones point by point.
+enum class Predicates { exact, inexact };
+
 class PointViewer {
 public:
   /// Precondition: `scene` outlives the viewer. Finds the creases (O(F^2) exact plane-pair tests
   /// after a box test).
-  explicit PointViewer(const SkeletonScene& scene);
+  explicit PointViewer(const SkeletonScene& scene, Predicates predicates = Predicates::exact);
 
   const SkeletonScene& skeleton_scene() const { return *m_scene; }
   const std::vector<Crease>& creases() const { return m_creases; }
@@ -95,9 +100,13 @@ private:
     int id = 0; ///< skeleton edge index, or -1 - crease index
   };
   const SkeletonScene* m_scene;
+  Predicates m_predicates;
   std::vector<Crease> m_creases;
   std::vector<Segment> m_segments; ///< edges, then creases
   std::vector<Point_3> m_points;   ///< scene vertices, then crease end points
+  /// The same rounded to double, for filters that decide a sign only when rounding cannot change it
+  std::vector<std::array<double, 3>> m_points_d, m_vertices_d;
+  std::vector<std::array<std::array<double, 3>, 2>> m_segments_d;
 };
 
 } // namespace penumbra

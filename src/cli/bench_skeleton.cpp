@@ -1,0 +1,200 @@
+// penumbra bench skeleton [--copies 1,2,4] [--out DIR] [--json]: the Visibility Skeleton over a
+// scene family of growing size, the furnished room (scenes/furnished_room.obj) replicated side by
+// side (paper sec. 2.1: "a room replicated 2, 4 and 8 times", memory growth roughly linear). For
+// each size: the nodes (time by phase, heap bytes) and every vertex's links (time, heap bytes),
+// and the consistency checker's violations; then the links again with the predicates in double
+// (`--predicates inexact`): time, violations, and regions that differ from the exact ones. Memory is the growth of the heap while the structure
+// is built and held (the bench allocates nothing else meanwhile), as `bench mesh` measures it.
+#include "bench.hpp"
+#include "commands.hpp"
+
+#include "penumbra/io/svg_plot.hpp"
+#include "penumbra/scene/adjacency.hpp"
+#include "penumbra/scene/furnished_room.hpp"
+#include "penumbra/skeleton/check.hpp"
+#include "penumbra/skeleton/node_finder.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <optional>
+#include <stdexcept>
+#include <iostream>
+#include <sstream>
+
+namespace penumbra::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Row {
+  int copies = 0;
+  std::size_t polygons = 0, vertices = 0, edges = 0, nodes = 0, arcs = 0, links = 0, violations = 0;
+  std::array<double, 4> node_phase{};
+  double node_seconds = 0, link_seconds = 0, inexact_link_seconds = 0;
+  std::size_t inexact_violations = 0, inexact_differing = 0; ///< checker violations; (vertex, polygon) regions unlike the exact ones
+  long node_bytes = 0, link_bytes = 0;
+};
+
+std::vector<int> parse_copies(const std::string& text) {
+  std::vector<int> out;
+  std::istringstream in(text);
+  for (std::string part; std::getline(in, part, ',');) {
+    int k = 0;
+    try {
+      std::size_t used = 0;
+      k = std::stoi(part, &used);
+      if (used != part.size()) k = 0;
+    } catch (const std::exception&) {
+      k = 0;
+    }
+    if (k < 1 || k > 64)
+      throw InputError(FileLoc{"penumbra bench skeleton", 0, 0}, "bad_option",
+                       "--copies: '" + text + "' is not a comma-separated list of counts in 1..64");
+    out.push_back(k);
+  }
+  if (out.empty())
+    throw InputError(FileLoc{"penumbra bench skeleton", 0, 0}, "bad_option", "--copies: give at least one count");
+  return out;
+}
+
+} // namespace
+
+int bench_skeleton(const BenchOptions& o) {
+  std::vector<int> sizes = parse_copies(o.copies);
+  const Scene room = furnished_room();
+  std::vector<Row> rows;
+  for (int copies : sizes) {
+    Row r;
+    r.copies = copies;
+    Scene scene = replicate(room, copies, Vector_3{5, 0, 0}); // rooms 4 wide, 1 apart
+    Adjacency adjacency = Adjacency::build(scene);
+    SkeletonScene sk(scene, adjacency);
+    r.polygons = scene.polygons.size();
+    r.vertices = sk.vertices().size();
+    r.edges = sk.edges().size();
+
+    std::size_t heap0 = heap_in_use();
+    auto t0 = Clock::now();
+    SkeletonNodes nodes = SkeletonNodes::find(sk);
+    auto t1 = Clock::now();
+    r.node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap0);
+    r.node_seconds = std::chrono::duration<double>(t1 - t0).count();
+    r.node_phase = nodes.phase_seconds();
+    r.nodes = nodes.counts().total();
+
+    std::size_t heap1 = heap_in_use();
+    auto t2 = Clock::now();
+    PointViewer viewer(sk);
+    std::vector<PointView> views;
+    for (std::size_t v = 0; v < sk.vertices().size(); ++v) views.push_back(viewer.view(sk.point(static_cast<int>(v))));
+    auto t3 = Clock::now();
+    r.link_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap1);
+    r.link_seconds = std::chrono::duration<double>(t3 - t2).count();
+    for (const PointView& v : views) {
+      r.arcs += v.arcs.size();
+      r.links += v.arcs_of.size();
+      r.violations += check_point_view(viewer, v).size();
+    }
+    r.violations += check_nodes(nodes).size();
+
+    // The same links with the predicates in double
+    PointViewer inexact(sk, Predicates::inexact);
+    auto t4 = Clock::now();
+    std::vector<std::optional<PointView>> inexact_views;
+    for (std::size_t v = 0; v < sk.vertices().size(); ++v) {
+      try {
+        inexact_views.push_back(inexact.view(sk.point(static_cast<int>(v))));
+      } catch (const std::logic_error&) {
+        inexact_views.emplace_back(); // the view itself failed: one violation
+      }
+    }
+    auto t5 = Clock::now();
+    r.inexact_link_seconds = std::chrono::duration<double>(t5 - t4).count();
+    for (std::size_t v = 0; v < inexact_views.size(); ++v) {
+      if (!inexact_views[v]) {
+        ++r.inexact_violations;
+        continue;
+      }
+      r.inexact_violations += check_point_view(inexact, *inexact_views[v]).size();
+      for (std::size_t q = 0; q < scene.polygons.size(); ++q) {
+        std::vector<ChainSegment> want = canonical_chain(viewer.visible_region(views[v], static_cast<int>(q)).point_loops());
+        try {
+          if (canonical_chain(inexact.visible_region(*inexact_views[v], static_cast<int>(q)).point_loops()) != want)
+            ++r.inexact_differing;
+        } catch (const std::logic_error&) {
+          ++r.inexact_differing;
+        }
+      }
+    }
+    rows.push_back(r);
+    if (!o.json)
+      std::cerr << "penumbra bench skeleton: " << copies << " room(s): nodes " << r.node_seconds << " s, links "
+                << r.link_seconds << " s\n";
+  }
+
+  std::ostringstream csv;
+  csv << "copies,polygons,vertices,edges,nodes,node_seconds,vv_seconds,face_seconds,vee_seconds,e4_seconds,node_bytes,"
+         "ev_arcs,vertex_polygon_links,link_seconds,link_bytes,violations,inexact_link_seconds,inexact_violations,"
+         "inexact_differing_regions\n";
+  for (const Row& r : rows)
+    csv << r.copies << ',' << r.polygons << ',' << r.vertices << ',' << r.edges << ',' << r.nodes << ','
+        << r.node_seconds << ',' << r.node_phase[0] << ',' << r.node_phase[1] << ',' << r.node_phase[2] << ','
+        << r.node_phase[3] << ',' << r.node_bytes << ',' << r.arcs << ',' << r.links << ',' << r.link_seconds << ','
+        << r.link_bytes << ',' << r.violations << ',' << r.inexact_link_seconds << ',' << r.inexact_violations << ','
+        << r.inexact_differing << '\n';
+  write_text_file(o.out + "/bench_skeleton.csv", csv.str());
+  LogLogPlot plot;
+  plot.title = "Visibility Skeleton of replicated furnished rooms: memory";
+  plot.x_label = "rooms";
+  plot.y_label = "heap bytes";
+  PlotSeries node_series{"nodes", {}, {}, true}, link_series{"vertex links (EV arcs)", {}, {}, true};
+  for (const Row& r : rows) {
+    node_series.x.push_back(r.copies);
+    node_series.y.push_back(static_cast<double>(r.node_bytes));
+    link_series.x.push_back(r.copies);
+    link_series.y.push_back(static_cast<double>(r.link_bytes));
+  }
+  plot.series = {node_series, link_series};
+  write_text_file(o.out + "/bench_skeleton_memory.svg", plot.to_svg());
+
+  if (o.json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::array();
+    for (const Row& r : rows)
+      j.push_back({{"copies", r.copies},
+                   {"polygons", r.polygons},
+                   {"vertices", r.vertices},
+                   {"edges", r.edges},
+                   {"nodes", r.nodes},
+                   {"node_seconds", r.node_seconds},
+                   {"node_phase_seconds", {{"vv", r.node_phase[0]}, {"face", r.node_phase[1]}, {"vee", r.node_phase[2]}, {"e4", r.node_phase[3]}}},
+                   {"node_bytes", r.node_bytes},
+                   {"ev_arcs", r.arcs},
+                   {"vertex_polygon_links", r.links},
+                   {"link_seconds", r.link_seconds},
+                   {"link_bytes", r.link_bytes},
+                   {"violations", r.violations},
+                   {"inexact", {{"link_seconds", r.inexact_link_seconds},
+                                {"violations", r.inexact_violations},
+                                {"differing_regions", r.inexact_differing}}}});
+    std::cout << j.dump(2) << '\n';
+    return 0;
+  }
+  std::cout << "penumbra bench skeleton: the furnished room replicated (memory: heap growth)\n\n"
+            << "| rooms | polygons | vertices | edges | nodes | node s (VV / face / VEE / E4) | node bytes | EV arcs "
+               "| links | link s | link bytes | violations | inexact link s | exact / inexact | inexact violations "
+               "| inexact regions differing |\n"
+            << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const Row& r : rows)
+    std::cout << "| " << r.copies << " | " << r.polygons << " | " << r.vertices << " | " << r.edges << " | " << r.nodes
+              << " | " << r.node_seconds << " (" << r.node_phase[0] << " / " << r.node_phase[1] << " / "
+              << r.node_phase[2] << " / " << r.node_phase[3] << ") | " << r.node_bytes << " | " << r.arcs << " | "
+              << r.links << " | " << r.link_seconds << " | " << r.link_bytes << " | " << r.violations << " | "
+              << r.inexact_link_seconds << " | " << r.link_seconds / r.inexact_link_seconds << " | "
+              << r.inexact_violations << " | " << r.inexact_differing << " |\n";
+  std::cout << "\nwrote " << o.out << "/bench_skeleton.csv and " << o.out << "/bench_skeleton_memory.svg\n";
+  return 0;
+}
+
+} // namespace penumbra::cli
