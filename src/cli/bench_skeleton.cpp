@@ -1,6 +1,6 @@
-// penumbra bench skeleton [--copies 1,2,4] [--out DIR] [--json]: the Visibility Skeleton over a
-// scene family of growing size, the furnished room (scenes/furnished_room.obj) replicated side by
-// side (paper sec. 2.1: "a room replicated 2, 4 and 8 times", memory growth roughly linear). For
+// penumbra bench skeleton [--copies 1,2,4] [--scene FILE] [--out DIR] [--json]: the Visibility
+// Skeleton over a scene family of growing size, the furnished room (scenes/furnished_room.obj, or
+// FILE) replicated side by side, one unit apart (paper sec. 2.1: "a room replicated 2, 4 and 8 times", memory growth roughly linear). For
 // each size: the nodes (time by phase, heap bytes) and every vertex's links (time, heap bytes),
 // and the consistency checker's violations; then the links again with the predicates in double
 // (`--predicates inexact`): time, violations, and regions that differ from the exact ones. Memory is the growth of the heap while the structure
@@ -63,12 +63,19 @@ std::vector<int> parse_copies(const std::string& text) {
 
 int bench_skeleton(const BenchOptions& o) {
   std::vector<int> sizes = parse_copies(o.copies);
-  const Scene room = furnished_room();
+  const Scene room = o.scene.empty() ? furnished_room() : load_scene(o.scene);
+  // Copies side by side along x, one unit apart
+  Rational lo = room.vertices.front().x, hi = lo;
+  for (const Point_3& p : room.vertices) {
+    if (p.x < lo) lo = p.x;
+    if (p.x > hi) hi = p.x;
+  }
+  const Vector_3 step{hi - lo + 1, 0, 0};
   std::vector<Row> rows;
   for (int copies : sizes) {
     Row r;
     r.copies = copies;
-    Scene scene = replicate(room, copies, Vector_3{5, 0, 0}); // rooms 4 wide, 1 apart
+    Scene scene = replicate(room, copies, step);
     Adjacency adjacency = Adjacency::build(scene);
     SkeletonScene sk(scene, adjacency);
     r.polygons = scene.polygons.size();
@@ -115,6 +122,7 @@ int bench_skeleton(const BenchOptions& o) {
     for (std::size_t v = 0; v < inexact_views.size(); ++v) {
       if (!inexact_views[v]) {
         ++r.inexact_violations;
+        r.inexact_differing += scene.polygons.size();
         continue;
       }
       r.inexact_violations += check_point_view(inexact, *inexact_views[v]).size();
@@ -181,7 +189,8 @@ int bench_skeleton(const BenchOptions& o) {
     std::cout << j.dump(2) << '\n';
     return 0;
   }
-  std::cout << "penumbra bench skeleton: the furnished room replicated (memory: heap growth)\n\n"
+  std::cout << "penumbra bench skeleton: " << (o.scene.empty() ? std::string("the furnished room") : o.scene)
+            << " replicated (memory: heap growth)\n\n"
             << "| rooms | polygons | vertices | edges | nodes | node s (VV / face / VEE / E4) | node bytes | EV arcs "
                "| links | link s | link bytes | violations | inexact link s | exact / inexact | inexact violations "
                "| inexact regions differing |\n"

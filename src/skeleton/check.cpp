@@ -28,6 +28,9 @@ std::vector<std::string> check_point_view(const PointViewer& viewer, const Point
     const SkeletonFace& f = s.faces()[static_cast<std::size_t>(q)];
     return sgn(dot(f.normal, P - f.origin)) > 0;
   };
+  if (view.inconsistencies > 0)
+    out.push_back(std::to_string(view.inconsistencies) + " traced lines of " + to_string(P) +
+                  " met a vertex or an edge-on face (nodes the predicates missed)");
   std::vector<int> referenced(view.arcs.size(), 0);
   for (const auto& [q, list] : view.arcs_of)
     for (const auto& [a, side] : list) {

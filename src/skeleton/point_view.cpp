@@ -466,8 +466,14 @@ PointView PointViewer::view(const Point_3& P) const {
         Point_3 x = P + t * mid;
         Location loc = locate_in_face(s, face, x);
         if (loc.kind == Location::Kind::outside) continue;
-        if (loc.kind == Location::Kind::on_vertex)
-          throw std::logic_error("point view: a traced line passes through a vertex of polygon " + std::to_string(f));
+        // Both cases below cannot happen with exact predicates (the line would be a node); with
+        // inexact ones they do, and the contact is dropped and counted
+        if (loc.kind == Location::Kind::on_vertex) {
+          if (!inexact)
+            throw std::logic_error("point view: a traced line passes through a vertex of polygon " + std::to_string(f));
+          ++out.inconsistencies;
+          continue;
+        }
         unsigned sides = 3;
         if (loc.kind == Location::Kind::on_edge) {
           // The side lies in the plane (else it pierces it, a node): the face reaches one side only,
@@ -475,7 +481,11 @@ PointView PointViewer::view(const Point_3& P) const {
           std::size_t i = static_cast<std::size_t>(loc.index);
           const Point_3 &a = s.point(face.vertices[i]), &b = s.point(face.vertices[(i + 1) % face.vertices.size()]);
           int inward = sign(dot(m, cross(face.normal, b - a)));
-          if (inward == 0) throw std::logic_error("point view: a face seen edge-on in a swath plane");
+          if (inward == 0) {
+            if (!inexact) throw std::logic_error("point view: a face seen edge-on in a swath plane");
+            ++out.inconsistencies;
+            continue;
+          }
           sides = inward > 0 ? 2u : 1u;
         }
         Rational rate = -t * dot(face.normal, m) / nd;

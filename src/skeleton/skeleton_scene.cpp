@@ -1,6 +1,7 @@
 #include "penumbra/skeleton/skeleton_scene.hpp"
 
 #include "penumbra/exact/predicates.hpp"
+#include "penumbra/skeleton/internal/face_location.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -243,6 +244,34 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     for (std::size_t v = 0; v < nv; ++v)
       if (sgn(dot(m_faces[f].normal, scene.vertices[v] - m_faces[f].origin)) == 0)
         m_in_plane[f].push_back(static_cast<int>(v));
+
+  // Contacts with another object's face: a vertex or an edge lying on it (a block's corner or
+  // bottom edge on a floor) touches it, though no edge is shared (DESIGN.md sec. 4: touching)
+  for (std::size_t f = 0; f < nf; ++f) {
+    int object = scene.polygons[f].object;
+    auto foreign = [&](const std::vector<int>& faces) {
+      return std::none_of(faces.begin(), faces.end(),
+                          [&](int g) { return scene.polygons[static_cast<std::size_t>(g)].object == object; });
+    };
+    const std::vector<int>& in_plane = m_in_plane[f];
+    for (int v : in_plane) {
+      SkeletonVertex& sv = m_vertices[static_cast<std::size_t>(v)];
+      if (sv.touching || sv.faces.empty() || !foreign(sv.faces)) continue;
+      if (internal::locate_in_face(*this, m_faces[f], scene.vertices[static_cast<std::size_t>(v)]).kind !=
+          internal::Location::Kind::outside)
+        sv.touching = true;
+    }
+    for (SkeletonEdge& e : m_edges) {
+      if (e.touching || !foreign(e.faces)) continue;
+      if (!std::binary_search(in_plane.begin(), in_plane.end(), e.v0) ||
+          !std::binary_search(in_plane.begin(), in_plane.end(), e.v1))
+        continue;
+      const Point_3 &a = scene.vertices[static_cast<std::size_t>(e.v0)], &b = scene.vertices[static_cast<std::size_t>(e.v1)];
+      Rational half(1, 2);
+      Point_3 mid = a + half * (b - a);
+      if (internal::locate_in_face(*this, m_faces[f], mid).kind != internal::Location::Kind::outside) e.touching = true;
+    }
+  }
 
   // BVH over face boxes
   LineBox all;

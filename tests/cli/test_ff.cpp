@@ -201,18 +201,17 @@ TEST_CASE("bench ff writes its table, CSV and plot; rays converge", "[cli][ff][b
 
 TEST_CASE("bench skeleton: replicated rooms, no violations, exact copies", "[cli][skeleton][bench]") {
   fs::path out = scratch("bench_skeleton");
-  // Two rooms take minutes under ASan: there the bench runs one
-  RunResult r = run_cli(std::string("bench skeleton --copies ") + (sanitized_build ? "1" : "1,2") + " --json --out " +
-                        shell_quote(out.string()));
+  // The furnished room takes minutes under ASan: there the bench replicates a small closed scene
+  std::string unit = sanitized_build ? " --scene " + shell_quote(source_path("degenerate_scenes/box_in_box.obj")) : "";
+  RunResult r = run_cli("bench skeleton --copies 1,2 --json --out " + shell_quote(out.string()) + unit);
   INFO(r.err);
   REQUIRE(r.status == 0);
   nlohmann::json j = nlohmann::json::parse(r.out);
-  REQUIRE(j.size() == (sanitized_build ? 1u : 2u));
+  REQUIRE(j.size() == 2u);
   CHECK(fs::exists(out / "bench_skeleton.csv"));
   CHECK(fs::exists(out / "bench_skeleton_memory.svg"));
   // Two disjoint copies: exactly twice the polygons, vertices and edges
-  if (j.size() == 2)
-    for (const char* k : {"polygons", "vertices", "edges"}) CHECK(j[1][k].get<int>() == 2 * j[0][k].get<int>());
+  for (const char* k : {"polygons", "vertices", "edges"}) CHECK(j[1][k].get<int>() == 2 * j[0][k].get<int>());
   // The embedded room is the file
   CHECK(std::string(penumbra::furnished_room_obj_text()) == slurp(source_path("scenes/furnished_room.obj")));
   CHECK(std::string(penumbra::furnished_room_mtl_text()) == slurp(source_path("scenes/furnished_room.mtl")));
@@ -223,8 +222,9 @@ TEST_CASE("bench skeleton: replicated rooms, no violations, exact copies", "[cli
     CHECK(row["violations"] == 0);
     CHECK(row["ev_arcs"].get<int>() > 0);
   }
-  // One room: the same nodes as `penumbra skeleton` finds in scenes/furnished_room.obj
-  RunResult sk = run_cli("skeleton --json " + shell_quote(source_path("scenes/furnished_room.obj")));
+  // One copy: the same nodes as `penumbra skeleton` finds in the file
+  RunResult sk = run_cli("skeleton --json " + shell_quote(source_path(sanitized_build ? "degenerate_scenes/box_in_box.obj"
+                                                                                     : "scenes/furnished_room.obj")));
   REQUIRE(sk.status == 0);
   CHECK(nlohmann::json::parse(sk.out)["nodes"]["total"] == j[0]["nodes"]);
   for (const char* bad : {"0", "1,x", "", "65"}) {

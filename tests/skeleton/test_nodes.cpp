@@ -331,7 +331,7 @@ TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance", "[ske
   for (Degeneracy d : DegeneracyCounts::all()) CHECK(moved->nodes.counts().by_tag[d] == c.by_tag[d]);
 }
 
-TEST_CASE("penumbra skeleton --json counts nodes; --check is not built yet", "[skeleton][cli]") {
+TEST_CASE("penumbra skeleton --json counts nodes; --check passes", "[skeleton][cli]") {
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "penumbra_skeleton_cli";
   std::filesystem::create_directories(dir);
   {
@@ -348,8 +348,8 @@ TEST_CASE("penumbra skeleton --json counts nodes; --check is not built yet", "[s
   CHECK(r.out.find("\"bytes\"") != std::string::npos);
   CHECK(r.out.find("\"seconds\"") != std::string::npos);
   RunResult check = run_cli("skeleton " + shell_quote(scene) + " --check");
-  CHECK(check.status == 2);
-  CHECK(check.err.find("not built yet") != std::string::npos);
+  CHECK(check.status == 0);
+  CHECK(check.out.find("check    0 violations") != std::string::npos);
 }
 
 // Four thin triangles whose long edges g_i all meet the lines T1 = {y = 0, z = 0} and
@@ -433,13 +433,15 @@ TEST_CASE("random lattice triangles: exact incidence, free segments, invariance"
 
 TEST_CASE("every scene file: nodes check independently, the BVH changes nothing", "[skeleton][nodes][corpus]") {
   std::vector<std::filesystem::path> files = corpus_obj_files();
-  // Under ASan the no-BVH re-run (every face tested for every candidate line) takes minutes; there
-  // it covers every sixth scene, and the optimised builds cover all of them.
-  const std::size_t reference_stride = sanitized_build ? 6 : 1;
-  for (std::size_t i = 0; i < files.size(); ++i) {
+  // Under ASan this takes many minutes: there it covers every third scene of at most 30 polygons,
+  // with the no-BVH re-run (every face tested for every candidate line) on every sixth; the
+  // optimised builds cover all of them.
+  const std::size_t stride = sanitized_build ? 3 : 1, reference_stride = sanitized_build ? 6 : 1;
+  for (std::size_t i = 0; i < files.size(); i += stride) {
     const std::filesystem::path& file = files[i];
     LoadResult loaded = load_obj_file(file);
     if (!loaded.scene) continue; // the corpus's bad-input scenes
+    if (sanitized_build && loaded.scene->polygons.size() > 30) continue;
     INFO(file.filename().string());
     Built b;
     b.scene = std::move(*loaded.scene);

@@ -99,7 +99,6 @@ TEST_CASE("skeleton views equal exact views: Cornell box", "[skeleton][view]") {
   Compared c = compare_all(*s, 1);
   CHECK(c.pairs > 100);
   CHECK(c.nonempty > 100);
-  WARN(c.pairs << " " << c.nonempty);
 }
 
 TEST_CASE("skeleton views equal exact views: every scene file", "[skeleton][view][corpus]") {
@@ -113,7 +112,8 @@ TEST_CASE("skeleton views equal exact views: every scene file", "[skeleton][view
     pairs += c.pairs;
     nonempty += c.nonempty;
   }
-  WARN(pairs << " " << nonempty);
+  CHECK(pairs > (sanitized_build ? 3000 : 11000));
+  CHECK(nonempty > (sanitized_build ? 800 : 3000));
 }
 
 namespace {
@@ -348,8 +348,7 @@ TEST_CASE("completeness: at every vertex of closed scenes the skeleton views sum
       }
     }
   }
-  CHECK(checked > 200);
-  WARN(checked);
+  CHECK(checked > (sanitized_build ? 150 : 800));
 }
 
 TEST_CASE("skeleton views equal exact views from random lattice points", "[skeleton][view][prop]") {

@@ -53,6 +53,9 @@ struct PointView {
   /// each with the side (0 or 1, as in `extremities`) on which Q is seen.
   std::map<int, std::vector<std::pair<int, int>>> arcs_of;
   std::size_t planes = 0, lines_traced = 0; ///< swath planes examined, exact lines traced
+  /// Inexact predicates only: traced lines found through a vertex, or along a face's side with the
+  /// face edge-on (impossible exactly: each is a node the predicates missed); the contact is dropped.
+  std::size_t inconsistencies = 0;
 };
 
 /// A directed segment of a region's boundary.

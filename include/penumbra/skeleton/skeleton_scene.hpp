@@ -35,13 +35,13 @@ struct SkeletonVertex {
   std::vector<int> faces;      ///< polygon indices, sorted
   std::vector<int> edges;      ///< skeleton edge indices, sorted
   std::vector<VertexFan> fans; ///< a partition of `faces`
-  bool touching = false;       ///< faces of two or more objects meet here
+  bool touching = false;       ///< faces of two or more objects meet here, or it lies on another object's face
 };
 
 struct SkeletonEdge {
   int v0 = 0, v1 = 0;     ///< scene vertex indices, v0 < v1
   std::vector<int> faces; ///< polygon indices, sorted (one for a boundary edge of a thin polygon)
-  bool touching = false;  ///< merged from edges of two or more objects
+  bool touching = false;  ///< merged from edges of two or more objects, or lying on another object's face
 };
 
 struct SkeletonFace {
