@@ -446,8 +446,9 @@ PointView PointViewer::view(const Point_3& P) const {
       // Trace the line through P along mid
       ++out.lines_traced;
       std::vector<Contact> contacts;
-      const std::vector<int>& candidates = use_bvh ? s.faces_near_line(pd, to_doubles(mid)) : all_faces;
-      std::vector<int> near_faces;
+      std::vector<int> near;
+      if (use_bvh) near = s.faces_near_line(pd, to_doubles(mid));
+      const std::vector<int>& candidates = use_bvh ? near : all_faces;
       for (int f : candidates) {
         const SkeletonFace& face = faces[static_cast<std::size_t>(f)];
         std::size_t fi = static_cast<std::size_t>(f);
