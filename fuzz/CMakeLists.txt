@@ -51,6 +51,7 @@ penumbra_fuzz_target(decimal)
 penumbra_fuzz_target(predicates)
 penumbra_fuzz_target(cdt DEPS penumbra_mesh)
 penumbra_fuzz_target(view)
+penumbra_fuzz_target(point_view CORPORA fuzz/corpus/view)
 penumbra_fuzz_target(lines DEPS penumbra_exact)
 
 # `penumbra check` itself on every loader input: no crash, no hang, the library's exit code

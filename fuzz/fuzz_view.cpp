@@ -9,7 +9,7 @@
 //   - unoccluded means exactly the source; no blocker means unoccluded;
 //   - exact point sampling (tests/view/sampling.hpp): each decided dyadic sample of the source is
 //     visible (no segment-triangle hit, exact orientations) iff the region contains it.
-#include "fuzz_support.hpp"
+#include "view_input.hpp"
 
 #include "../tests/view/sampling.hpp"
 #include "penumbra/scene/obj_loader.hpp"
@@ -21,41 +21,14 @@ using namespace penumbra;
 using namespace penumbra::view_checks;
 using fuzz::Bytes;
 
-namespace {
-
-/// A lattice coordinate k/4 for k in [-8, 7], in lowest terms.
-Rational quarter(std::uint8_t b) {
-  Rational q(static_cast<int>(b & 15) - 8, 4);
-  q.canonicalize();
-  return q;
-}
-
-std::string coords(const Point_3& p) { return to_string(p.x) + " " + to_string(p.y) + " " + to_string(p.z); }
-
-} // namespace
-
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
-  Point_3 p{quarter(in.u8()), quarter(in.u8()), 0};
-  unsigned seed = in.u8();
-  std::string obj = "newmtl light\nKe 1 1 1\nnewmtl white\nKd 0.5 0.5 0.5\n";
-  std::string scene = "mtllib m.mtl\no light\nusemtl light\nv -1 -1 4\nv 1 -1 4\nv 1 1 4\nv -1 1 4\nf -1 -2 -3 -4\n";
-  int blockers = 0;
-  while (!in.empty() && blockers < 6) {
-    std::array<Point_3, 3> t;
-    for (Point_3& v : t) {
-      std::uint8_t x = in.u8(), y = in.u8(), z = in.u8();
-      v = {quarter(x), quarter(y), Rational(z % 5)}; // heights 0 (receiver plane) to 4 (source plane)
-    }
-    if (collinear(t[0], t[1], t[2])) continue;
-    scene += "o t" + std::to_string(blockers) + "\nusemtl white\nv " + coords(t[0]) + "\nv " + coords(t[1]) + "\nv " +
-             coords(t[2]) + "\nf -3 -2 -1\n";
-    ++blockers;
-  }
-  LoadResult lr = load_obj_text(scene, "view.obj", [&](const std::string& name) -> std::optional<std::string> {
-    if (name == "m.mtl") return obj;
-    return std::nullopt;
-  });
+  fuzz::ViewInput input = fuzz::read_view_input(in);
+  const Point_3& p = input.viewpoint;
+  const unsigned seed = input.seed;
+  const int blockers = input.blockers;
+  const std::string& scene = input.obj;
+  const LoadResult& lr = input.loaded;
   FUZZ_CHECK_MSG(lr.scene.has_value(), "the generated scene does not load:\n" + scene);
   const Scene& s = *lr.scene;
   const Polygon& src = s.polygons[0];

@@ -635,7 +635,9 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
         Rational den = dot(cross(r, ab), me);
         if (sign(den) == 0) continue; // parallel
         Rational mu = -dot(cross(r, ea), me) / den;
-        if (sign(mu) <= 0 || mu >= 1) continue;
+        // Inside an edge (its end points are vertices, counted above); anywhere on a crease (its end
+        // points, where it leaves one of its polygons, are no scene vertices)
+        if (seg.id >= 0 ? (sign(mu) <= 0 || mu >= 1) : (sign(mu) < 0 || mu > 1)) continue;
         Vector_3 x = ea + mu * ab;
         Rational lam = dot(x, r) / rr;
         if (sign(lam) <= 0 || lam > 1) continue;
