@@ -564,9 +564,9 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
     if (o != want) std::swap(A, B);
     segments.push_back({A, B});
     for (int e : arc.edges) {
-      const std::vector<int>& fs = e >= 0 ? s.edges()[static_cast<std::size_t>(e)].faces
-                                          : std::vector<int>(m_creases[static_cast<std::size_t>(-1 - e)].polygons.begin(),
-                                                             m_creases[static_cast<std::size_t>(-1 - e)].polygons.end());
+      // m_segments holds the edges (index = edge id), then the creases (id -1 - c)
+      std::size_t k = e >= 0 ? static_cast<std::size_t>(e) : s.edges().size() + static_cast<std::size_t>(-1 - e);
+      const std::vector<int>& fs = m_segments[k].faces;
       if (std::find(fs.begin(), fs.end(), source) == fs.end()) blockers.insert(fs.front());
     }
   }
