@@ -33,19 +33,38 @@ int run_skeleton(const SkeletonOptions& o) {
   auto t1 = std::chrono::steady_clock::now();
   SkeletonScene sk(scene, adjacency);
   SkeletonNodes nodes = SkeletonNodes::find(sk);
+  auto t2a = std::chrono::steady_clock::now();
+  SkeletonArcs arcs = SkeletonArcs::build(sk, nodes);
   auto t2 = std::chrono::steady_clock::now();
   PointViewer viewer(sk, predicates);
   VertexLinkCheck links = check_vertex_links(viewer);
   auto t3 = std::chrono::steady_clock::now();
   std::vector<std::string> violations = check_nodes(nodes);
+  std::vector<std::string> gaps;
+  if (o.check) {
+    std::vector<std::string> a = check_arcs(sk, nodes, arcs, &gaps);
+    violations.insert(violations.end(), a.begin(), a.end());
+  }
   violations.insert(violations.end(), links.violations.begin(), links.violations.end());
-  double load = std::chrono::duration<double>(t1 - t0).count(), build = std::chrono::duration<double>(t2 - t1).count(),
+  double load = std::chrono::duration<double>(t1 - t0).count(), build = std::chrono::duration<double>(t2a - t1).count(),
+         arc_seconds = std::chrono::duration<double>(t2 - t2a).count(),
          link_seconds = std::chrono::duration<double>(t3 - t2).count();
 
   const NodeCounts& c = nodes.counts();
   nlohmann::ordered_json types = nlohmann::ordered_json::object(), tags = nlohmann::ordered_json::object();
   for (NodeType t : all_node_types) types[std::string(to_string(t))] = c[t];
   for (Degeneracy d : DegeneracyCounts::all()) tags[std::string(to_string(d))] = c.by_tag[d];
+  const ArcCounts& ac = arcs.counts();
+  nlohmann::ordered_json arc_types = nlohmann::ordered_json::object(), arc_tags = nlohmann::ordered_json::object(),
+                         supports = nlohmann::ordered_json::object();
+  for (ArcType t : all_arc_types) {
+    arc_types[std::string(to_string(t))] = ac[t];
+    supports[std::string(to_string(t))] = ac.supports[static_cast<std::size_t>(t)];
+  }
+  for (Degeneracy d : DegeneracyCounts::all()) arc_tags[std::string(to_string(d))] = ac.by_tag[d];
+  std::size_t pair_links = 0;
+  for (std::size_t p = 0; p < sk.faces().size(); ++p)
+    for (const auto& [q, list] : arcs.polygon_links(static_cast<int>(p))) pair_links += q > static_cast<int>(p) || q < 0;
   if (o.json) {
     nlohmann::ordered_json j;
     j["scene"] = o.scene;
@@ -54,15 +73,28 @@ int run_skeleton(const SkeletonOptions& o) {
     j["vertices"] = sk.vertices().size();
     j["edges"] = sk.edges().size();
     j["nodes"] = {{"total", c.total()}, {"by_type", types}};
-    j["arcs"] = {{"ev_vertex_links", links.arcs}, {"vertex_links", links.vertices}, {"polygon_links", links.links},
-                 {"creases", viewer.creases().size()}};
-    if (o.check) j["violations"] = violations;
+    j["arcs"] = {{"total", ac.total()},
+                 {"by_type", arc_types},
+                 {"degeneracies", arc_tags},
+                 {"supports", supports},
+                 {"degenerate_supports", ac.degenerate_supports},
+                 {"lines_traced", ac.lines_traced},
+                 {"polygon_pairs", pair_links},
+                 {"null_arcs", arcs.null_arcs().size()},
+                 {"bytes", arcs.bytes()}};
+    j["point_links"] = {{"ev_arcs", links.arcs}, {"vertices", links.vertices}, {"polygon_links", links.links},
+                        {"creases", viewer.creases().size()}};
+    if (o.check) {
+      j["violations"] = violations;
+      j["gaps"] = gaps;
+    }
     j["degeneracies"] = tags;
     j["e4_infinite_families"] = c.e4_infinite_families;
-    j["bytes"] = nodes.bytes();
+    j["bytes"] = nodes.bytes() + arcs.bytes();
+    j["node_bytes"] = nodes.bytes();
     const std::array<double, 4>& ph = nodes.phase_seconds();
     j["seconds"] = {{"load", load}, {"nodes", build}, {"vv", ph[0]}, {"face", ph[1]}, {"vee", ph[2]}, {"e4", ph[3]},
-                    {"vertex_links", link_seconds}};
+                    {"arcs", arc_seconds}, {"vertex_links", link_seconds}};
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
   } else {
     std::cout << "penumbra skeleton: " << o.scene << '\n';
@@ -70,14 +102,21 @@ int run_skeleton(const SkeletonOptions& o) {
               << sk.edges().size() << '\n';
     std::cout << "  nodes    " << c.total() << ':';
     for (NodeType t : all_node_types) std::cout << ' ' << to_string(t) << ' ' << c[t];
-    std::cout << "\n  arcs     " << links.arcs << " EV arcs in the links of " << links.vertices << " vertices to "
+    std::cout << "\n  arcs     " << ac.total() << ':';
+    for (ArcType t : all_arc_types) std::cout << ' ' << to_string(t) << ' ' << ac[t];
+    std::cout << " (" << pair_links << " polygon pairs, " << arcs.null_arcs().size() << " null both ways)";
+    std::cout << "\n  links    " << links.arcs << " EV arcs in the links of " << links.vertices << " vertices to "
               << links.links << " (vertex, polygon) pairs; " << viewer.creases().size() << " creases\n  degeneracies:";
     for (Degeneracy d : DegeneracyCounts::all())
       if (c.by_tag[d] > 0) std::cout << ' ' << to_string(d) << ' ' << c.by_tag[d];
     std::cout << "\n  E4 families with infinitely many lines " << c.e4_infinite_families << '\n';
-    std::cout << "  bytes    " << nodes.bytes() << "\n  seconds  " << build << " nodes, " << link_seconds
+    std::cout << "  bytes    " << nodes.bytes() << " nodes, " << arcs.bytes() << " arcs\n  seconds  " << build
+              << " nodes, " << arc_seconds << " arcs, " << link_seconds
               << " vertex links (load " << load << ")\n";
-    if (o.check) std::cout << "  check    " << violations.size() << " violations\n";
+    if (o.check)
+      std::cout << "  check    " << violations.size() << " violations; " << gaps.size()
+                << " gaps (swaths where a line enters a solid or a touching contact at a generator or at its end:"
+                   " those nodes are not built yet; --json lists them)\n";
   }
   if (o.check && !violations.empty()) {
     for (const std::string& v : violations) std::cerr << "penumbra skeleton --check: " << o.scene << ": " << v << '\n';

@@ -2,6 +2,7 @@
 
 #include "penumbra/exact/lines_through_four.hpp"
 #include "penumbra/exact/plucker.hpp"
+#include "penumbra/skeleton/internal/trace_refs.hpp"
 #include "penumbra/skeleton/line_trace.hpp"
 #include "penumbra/skeleton/tangency.hpp"
 
@@ -19,7 +20,6 @@ namespace {
 
 using internal::sign_int;
 
-std::array<double, 3> to_d(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 std::array<double, 3> to_d(const QuadraticPoint_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 
 QuadraticNumber to_q(const Rational& x) { return QuadraticNumber(x); }
@@ -73,23 +73,10 @@ public:
   std::uint64_t infinite_families = 0;
 
 private:
-  /// Reference points for the BVH: the point of the line nearest the scene's centre and one an
-  /// extent away along it.
-  std::pair<std::array<double, 3>, std::array<double, 3>> refs(const Point_3& p, const Vector_3& d) const {
-    std::array<double, 3> c = m_s.centre();
-    Point_3 centre{Rational(c[0]), Rational(c[1]), Rational(c[2])};
-    Point_3 near = p + Rational(dot(centre - p, d) / dot(d, d)) * d;
-    std::array<double, 3> r0 = to_d(near), dd{to_real(d.x), to_real(d.y), to_real(d.z)};
-    double len = std::sqrt(dd[0] * dd[0] + dd[1] * dd[1] + dd[2] * dd[2]);
-    std::array<double, 3> r1;
-    for (std::size_t k = 0; k < 3; ++k) r1[k] = r0[k] + dd[k] / len * m_s.extent();
-    return {r0, r1};
-  }
-
   void consider_rational(const Point_3& p, const Vector_3& d, std::vector<Rational> ts) {
     if (d.is_zero()) return; // coincident construction points (a vertex on the piercing edge): no line
     auto [lo, hi] = std::minmax_element(ts.begin(), ts.end());
-    auto [r0, r1] = refs(p, d);
+    auto [r0, r1] = internal::trace_refs(m_s, p, d);
     consider(TraceLine<Rational>{p, d}, *lo, *hi, r0, r1);
   }
 

@@ -609,7 +609,8 @@ TEST_CASE("penumbra skeleton --check passes on every degenerate scene and scene 
     Json j;
     REQUIRE_NOTHROW(j = Json::parse(run.out));
     CHECK(j["violations"].empty());
-    CHECK(j["arcs"]["vertex_links"].get<int>() > 0);
+    CHECK(j["point_links"]["vertices"].get<int>() > 0);
+    CHECK(j["arcs"]["total"].get<int>() > 0);
     ++passed;
   }
   CHECK(passed >= (test::sanitized_build ? 14 : 40));

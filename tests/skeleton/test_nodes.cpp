@@ -2,6 +2,9 @@
 // configurations, invariance under exact motions, exact incidence of every node's line with its
 // generators, and an independent check that every free segment is free.
 #include "penumbra/scene/adjacency.hpp"
+#include "penumbra/skeleton/arcs.hpp"
+#include "penumbra/skeleton/check.hpp"
+#include "penumbra/skeleton/line_trace.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
 #include "penumbra/skeleton/tangency.hpp"
 
@@ -475,4 +478,184 @@ TEST_CASE("E5: five edges on one line are one node tagged many_edges", "[skeleto
   CHECK(n.edges.size() == 5);
   CHECK(n.vertices.empty());
   CHECK(std::find(n.tags.begin(), n.tags.end(), Degeneracy::many_edges) != n.tags.end());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Arcs (skeleton/arcs.hpp): hand counts, the strict checker where every contact is tangent, lines
+// sampled inside every pencil arc, invariance of the counts.
+
+namespace {
+
+SkeletonArcs arcs_of(const Built& b) { return SkeletonArcs::build(*b.skeleton, b.nodes); }
+
+/// The strict checker (catalogue and extremity rules as violations): nothing to report.
+void require_strict(const Built& b, const SkeletonArcs& arcs) {
+  std::vector<std::string> v = check_arcs(*b.skeleton, b.nodes, arcs);
+  std::ostringstream all;
+  for (const std::string& s : v) all << s << '\n';
+  INFO(all.str());
+  REQUIRE(v.empty());
+}
+
+/// Lines strictly inside each pencil arc (EV, Fv, FE), between its end nodes' directions and the
+/// traced one, traced exactly without the BVH: the support's generators are tangent contacts on a
+/// free segment, and the extremities are the arc's. A node missing inside an arc shows here.
+void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
+  const SkeletonScene& s = *b.skeleton;
+  for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
+    const Arc& a = arcs.arcs()[i];
+    if (a.support.type == ArcType::EEE) continue;
+    Vector_3 nrm;
+    if (a.support.type == ArcType::EV) {
+      const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
+      nrm = cross(s.point(e.v0) - a.point, s.point(e.v1) - a.point);
+    } else {
+      nrm = s.faces()[static_cast<std::size_t>(a.support.plane)].normal;
+    }
+    auto turn = [&](const Vector_3& x, const Vector_3& y) { return sgn(dot(nrm, cross(x, y))); };
+    std::array<Vector_3, 2> end;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const QuadraticVector_3& q = b.nodes.nodes()[static_cast<std::size_t>(a.nodes[k])].direction;
+      end[k] = Vector_3{q.x.rational_part(), q.y.rational_part(), q.z.rational_part()};
+    }
+    if (turn(end[0], a.direction) < 0) end[0] = Rational(-1) * end[0];
+    if (turn(a.direction, end[1]) < 0) end[1] = Rational(-1) * end[1];
+    REQUIRE(turn(end[0], a.direction) > 0);
+    REQUIRE(turn(a.direction, end[1]) > 0);
+    for (int k = 0; k < per_arc; ++k) {
+      int x = 1 + k % 5, y = 1 + (3 * k) % 7;
+      Vector_3 d = k % 2 == 0 ? Rational(x) * end[0] + Rational(y) * a.direction
+                              : Rational(x) * a.direction + Rational(y) * end[1];
+      Rational hi(0);
+      if (a.support.type == ArcType::EV) {
+        const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
+        Vector_3 u = s.point(e.v1) - s.point(e.v0), du = cross(d, u);
+        hi = dot(cross(s.point(e.v0) - a.point, u), du) / dot(du, du);
+      }
+      TraceResult<Rational> r = trace_line(*b.skeleton, TraceLine<Rational>{a.point, d}, Rational(0), hi, {}, {}, false);
+      INFO("arc " << i << " " << to_string(a.support) << ", sample " << k);
+      REQUIRE(!r.blocked);
+      if (a.support.vertex >= 0)
+        REQUIRE(std::binary_search(r.vertices.begin(), r.vertices.end(), a.support.vertex));
+      if (a.support.edges[0] >= 0)
+        REQUIRE(std::binary_search(r.edges.begin(), r.edges.end(), a.support.edges[0]));
+      std::array<int, 2> ext{std::min(r.extremity_lo, r.extremity_hi), std::max(r.extremity_lo, r.extremity_hi)};
+      REQUIRE(ext == a.extremities);
+    }
+  }
+}
+
+std::string describe(const ArcCounts& c) {
+  std::ostringstream os;
+  for (ArcType t : all_arc_types) os << to_string(t) << ' ' << c[t] << ' ';
+  for (Degeneracy d : DegeneracyCounts::all())
+    if (c.by_tag[d] > 0) os << to_string(d) << ' ' << c.by_tag[d] << ' ';
+  return os.str();
+}
+
+void require_same_arc_counts(const ArcCounts& a, const ArcCounts& b) {
+  INFO(describe(a) << "\nvs\n" << describe(b));
+  REQUIRE(a.by_type == b.by_type);
+  for (Degeneracy d : DegeneracyCounts::all()) REQUIRE(a.by_tag[d] == b.by_tag[d]);
+}
+
+/// Triangles in separate slabs of z (apart, so every contact is tangent), on a small lattice.
+rc::Gen<std::string> separated_triangles(int count) {
+  return rc::gen::exec([count] {
+    std::ostringstream obj;
+    obj << "mtllib std.mtl\n";
+    for (int i = 0; i < count; ++i) {
+      auto tri = *rc::gen::suchThat(rc::gen::tuple(lattice_point(3), lattice_point(3), lattice_point(3)),
+                                    [](const std::tuple<Point_3, Point_3, Point_3>& t) {
+                                      return !collinear(std::get<0>(t), std::get<1>(t), std::get<2>(t));
+                                    });
+      obj << "o t" << i << "\nusemtl " << (i == 0 ? "light" : "white") << "\n";
+      for (const Point_3& p : {std::get<0>(tri), std::get<1>(tri), std::get<2>(tri)}) {
+        double z = 2 * i + (to_real(p.z) + 3) / 8; // in [2i, 2i + 3/4], printed exactly
+        obj << "v " << to_string(p.x) << ' ' << to_string(p.y) << ' ' << z << "\n";
+      }
+      obj << "f -3 -2 -1\n";
+    }
+    return obj.str();
+  });
+}
+
+} // namespace
+
+TEST_CASE("two parallel triangles: 18 EV arcs across, 12 Fv arcs in the planes", "[skeleton][arcs]") {
+  // Hand count. Each of the 9 VV lines across (vertex a of T1, b of T2) relaxes to EV(b, e) for the
+  // two edges e of T1 at a, and EV(a, e') for the two of T2 at b: 9 + 9 fans EV(b, e), each holding
+  // exactly its two VV nodes (through e's end points), so one arc each, null both ways (nothing else
+  // is met). In each triangle's plane, the pencil through a vertex v holds the two edge lines at v:
+  // two arcs (inside the triangle's angle and outside it), grazing at v: 6 x 2 = 12. EV fans in a
+  // triangle's own plane are Fv lines (not parameterised twice); no edge pierces a plane: no FE; no
+  // three pairwise skew edges with a common transversal node: no EEE.
+  auto b = build(two_triangles);
+  SkeletonArcs arcs = arcs_of(*b);
+  const ArcCounts& c = arcs.counts();
+  INFO(describe(c));
+  CHECK(c[ArcType::EV] == 18);
+  CHECK(c[ArcType::Fv] == 12);
+  CHECK(c[ArcType::EEE] == 0);
+  CHECK(c[ArcType::FE] == 0);
+  CHECK(c.by_tag[Degeneracy::grazing] == 12);
+  CHECK(arcs.null_arcs().size() == 30);
+  for (std::size_t n = 0; n < b->nodes.nodes().size(); ++n)
+    if (b->nodes.nodes()[n].tags.empty()) CHECK(arcs.arcs_of_node(static_cast<int>(n)).size() == 4);
+  require_strict(*b, arcs);
+  sample_pencil_arcs(*b, arcs, 6);
+}
+
+TEST_CASE("triangle over a square: the strict checker passes; sampled lines agree", "[skeleton][arcs]") {
+  auto b = build(triangle_over_square);
+  SkeletonArcs arcs = arcs_of(*b);
+  INFO(describe(arcs.counts()));
+  // Across: 12 VV lines, each relaxing to two fans per end; every fan EV(v, e) holds exactly the
+  // VV lines through v and e's end points: one arc per fan, 4 x 3 (T vertex, S edge) + 3 x 4.
+  CHECK(arcs.counts()[ArcType::EV] == 24);
+  require_strict(*b, arcs);
+  sample_pencil_arcs(*b, arcs, 6);
+}
+
+TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box", "[skeleton][arcs][cornell]") {
+  auto b = build(cornell_text(), {}, scenes_mtl());
+  SkeletonArcs arcs = arcs_of(*b);
+  std::vector<std::string> gaps;
+  std::vector<std::string> v = check_arcs(*b->skeleton, b->nodes, arcs, &gaps);
+  std::ostringstream all;
+  for (const std::string& s : v) all << s << '\n';
+  INFO(all.str());
+  CHECK(v.empty());
+  // Every stored pair is listed from both sides, with the same arcs
+  for (std::size_t p = 0; p < b->skeleton->faces().size(); ++p)
+    for (const auto& [q, list] : arcs.polygon_links(static_cast<int>(p)))
+      if (q >= 0) CHECK(arcs.polygon_links(q).at(static_cast<int>(p)) == list);
+}
+
+TEST_CASE("arc counts are invariant under exact motions", "[skeleton][arcs][prop]") {
+  const std::pair<const char*, std::string> scenes[] = {{"two triangles: same arc counts", two_triangles},
+                                                        {"triangle over a square: same arc counts", triangle_over_square},
+                                                        {"cube on a floor: same arc counts", cube_on_floor()}};
+  for (const auto& [name, text] : scenes) {
+    auto base = build(text);
+    SkeletonArcs a = arcs_of(*base);
+    rc::prop(name, [&, &text = text] {
+      ExactTransform t = *exact_transform();
+      auto moved = build(transform_obj_text(text, t));
+      require_same_arc_counts(a.counts(), arcs_of(*moved).counts());
+    });
+  }
+}
+
+TEST_CASE("random separated triangles: strict arc checker, sampled lines, invariance", "[skeleton][arcs][prop]") {
+  rc::prop("arcs of thin triangles apart are complete and frame-independent", [] {
+    std::string obj = *separated_triangles(3);
+    auto b = build(obj);
+    SkeletonArcs arcs = arcs_of(*b);
+    require_strict(*b, arcs);
+    sample_pencil_arcs(*b, arcs, 2);
+    ExactTransform t = *exact_transform();
+    auto moved = build(transform_obj_text(obj, t));
+    require_same_arc_counts(arcs.counts(), arcs_of(*moved).counts());
+  });
 }

@@ -2,6 +2,7 @@
 // The consistency checker of `penumbra skeleton --check` (issue 6, item 5): invariants of the nodes
 // and of every vertex's links (paper sec. 2.1), each violation described in words. Exact.
 
+#include "penumbra/skeleton/arcs.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
 #include "penumbra/skeleton/point_view.hpp"
 
@@ -28,5 +29,25 @@ VertexLinkCheck check_vertex_links(const PointViewer& viewer);
 
 /// Violations of the nodes' invariants (SkeletonNodes::is_valid), one per line.
 std::vector<std::string> check_nodes(const SkeletonNodes& nodes);
+
+/// Violations of the global arcs' invariants, one per line:
+/// - every arc's end nodes exist and lie on its support with its generators (exact incidence);
+/// - node -> arc adjacency is symmetric, and no two arcs share a support and their ordered end nodes;
+/// - per-pair storage symmetric: an arc with extremities P, Q is in P's tree under Q and in Q's
+///   under P (or among the null arcs), and nowhere else; likewise the vertex trees of EV and Fv arcs;
+/// - an arc's extremities are polygons its end nodes reach: their extremities, faces of their
+///   generators and of the edges they meet in their planes, or polygons sharing a vertex with their
+///   extremities (a hit moving off an edge); otherwise a node inside the arc is missing;
+/// - the catalogue: an untagged VV node (v1, v2) has, for each edge e at v1 (and likewise at v2),
+///   exactly one arc EV(v2, e) if e is a silhouette for v2 - v1 and none otherwise; an untagged VEE
+///   node (v, e1, e2) one or two on each of EV(v, e1) and EV(v, e2), and on EEE(e, e1, e2) for an
+///   edge e at v exactly one if e is a silhouette for its direction, else none; an untagged E4 node
+///   one or two on each of its four EEE swaths. (Parameterisable supports only: docs/design.md.)
+/// The last two rules hold when every contact is tangent (thin polygons apart from each other). Where
+/// a swath's line enters a solid or a touching contact at a generator or at the end of its free
+/// segment, the node there (a generator at the end of the free segment) is not built yet: with
+/// `gaps` given, findings of those two rules go there instead of into the violations.
+std::vector<std::string> check_arcs(const SkeletonScene& scene, const SkeletonNodes& nodes, const SkeletonArcs& arcs,
+                                    std::vector<std::string>* gaps = nullptr);
 
 } // namespace penumbra

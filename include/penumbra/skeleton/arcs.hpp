@@ -1,0 +1,115 @@
+#pragma once
+// Arcs of the Visibility Skeleton: the one-parameter line swaths between nodes (paper sec. 2,
+// [DDP97]), stored per polygon pair and per vertex as in DDP98 (paper sec. 2.1). Built globally from
+// the nodes: each node's catalogue names the swaths (supports) it lies on, the nodes lying on one
+// support are sorted along it exactly, and between two consecutive ones one exact line is traced; if
+// the support's generators are tangent contacts on its free segment, that interval is an arc, with
+// the polygons at the ends of the free segment as its extremities. docs/design.md, "Skeleton arcs".
+
+#include "penumbra/exact/point.hpp"
+#include "penumbra/skeleton/node_finder.hpp"
+
+#include <array>
+#include <cstddef>
+#include <map>
+#include <ostream>
+#include <string_view>
+#include <vector>
+
+namespace penumbra {
+
+/// Swath types. A swath keeps three of a node's four constraints (a vertex costs 2, an edge 1,
+/// lying in a plane 2 and, in that plane, a vertex or an edge's piercing point 1).
+enum class ArcType : std::uint8_t {
+  EV,  ///< lines through a vertex meeting an edge (a fan in their plane)
+  EEE, ///< lines meeting three pairwise skew edges (a piece of a regulus)
+  Fv,  ///< lines in a face's plane through a vertex lying in it (a pencil)
+  FE,  ///< lines in a face's plane through the point where an edge pierces it (a pencil)
+};
+
+inline constexpr std::size_t arc_type_count = 4;
+inline constexpr std::array<ArcType, arc_type_count> all_arc_types = {ArcType::EV, ArcType::EEE, ArcType::Fv,
+                                                                      ArcType::FE};
+std::string_view to_string(ArcType t);
+
+/// The constraints a swath keeps.
+struct ArcSupport {
+  ArcType type = ArcType::EV;
+  int vertex = -1;                    ///< EV, Fv
+  std::array<int, 3> edges{-1, -1, -1}; ///< EV, FE: edges[0]; EEE: the three, increasing
+  int plane = -1;                     ///< Fv, FE: the smallest-index face of that plane
+  friend auto operator<=>(const ArcSupport&, const ArcSupport&) = default;
+};
+
+std::string to_string(const ArcSupport& s);
+
+struct Arc {
+  ArcSupport support;
+  /// End nodes (indices into SkeletonNodes::nodes()), in the support's order; equal for a pencil
+  /// holding a single node (the arc turns half way round, back to it).
+  std::array<int, 2> nodes{-1, -1};
+  /// The line traced inside the arc (point + t·direction): for EV, Fv and FE the point is the
+  /// pencil's centre.
+  Point_3 point;
+  Vector_3 direction;
+  /// Polygons at the two ends of the free segment of the arc's lines (-1: null, at infinity), sorted.
+  std::array<int, 2> extremities{-1, -1};
+  /// Contacts of the arc's lines beyond the support's (a family of lines meeting one more edge, or
+  /// lying in a face's plane: degenerate), sorted.
+  std::vector<int> extra_vertices, extra_edges, extra_planes;
+  std::vector<Degeneracy> tags; ///< sorted, unique
+};
+
+struct ArcCounts {
+  std::array<std::uint64_t, arc_type_count> by_type{};
+  DegeneracyCounts by_tag;
+  std::array<std::uint64_t, arc_type_count> supports{}; ///< supports examined, by type
+  std::uint64_t degenerate_supports = 0; ///< skipped: EV with the vertex on the edge's line, EEE not pairwise skew
+  std::uint64_t lines_traced = 0;
+  std::uint64_t operator[](ArcType t) const { return by_type[static_cast<std::size_t>(t)]; }
+  std::uint64_t total() const;
+};
+
+class SkeletonArcs {
+public:
+  /// All arcs of the nodes' catalogues. Exact: every order along a support and every traced line.
+  /// Cost: O(N k) supports for N nodes of at most k catalogue entries, each sorted and one exact
+  /// trace (BVH candidates) per interval.
+  static SkeletonArcs build(const SkeletonScene& scene, const SkeletonNodes& nodes);
+
+  const std::vector<Arc>& arcs() const { return m_arcs; }
+  const ArcCounts& counts() const { return m_counts; }
+  /// Arcs ending at node n.
+  const std::vector<int>& arcs_of_node(int n) const { return m_node_arcs[static_cast<std::size_t>(n)]; }
+  /// The balanced tree of polygon P: other polygon Q (-1: null) -> arcs between P and Q (sec. 2.1).
+  const std::map<int, std::vector<int>>& polygon_links(int p) const { return m_polygon_links[static_cast<std::size_t>(p)]; }
+  /// Arcs with both extremities null (lines escaping both ways).
+  const std::vector<int>& null_arcs() const { return m_null_arcs; }
+  /// The tree of vertex V: polygon Q (-1: null) -> arcs of the swaths through V (EV, Fv) ending on Q.
+  const std::map<int, std::vector<int>>& vertex_links(int v) const { return m_vertex_links[static_cast<std::size_t>(v)]; }
+  /// Supports of node n's catalogue: the swaths obtained by relaxing one of its constraints.
+  static std::vector<ArcSupport> catalogue(const SkeletonScene& scene, const std::vector<int>& plane_of,
+                                           const Node& node);
+  /// Whether node n's line lies on the support with all of the support's generators among its own.
+  static bool incident(const SkeletonScene& scene, const std::vector<int>& plane_of, const Node& node,
+                       const ArcSupport& s);
+  /// The edges node n's line meets: its generators, the edges at its vertices and, for a line in
+  /// a face's plane, every edge lying in that plane that it meets (sorted).
+  static std::vector<int> edges_met(const SkeletonScene& scene, const std::vector<int>& plane_of, const Node& node);
+  /// plane_of[f]: the smallest-index face in face f's plane. O(F^2) exact tests.
+  static std::vector<int> face_planes(const SkeletonScene& scene);
+  const std::vector<int>& plane_of() const { return m_plane_of; }
+
+  std::size_t bytes() const;
+  double seconds() const { return m_seconds; }
+
+private:
+  std::vector<Arc> m_arcs;
+  ArcCounts m_counts;
+  std::vector<std::vector<int>> m_node_arcs;
+  std::vector<std::map<int, std::vector<int>>> m_polygon_links, m_vertex_links;
+  std::vector<int> m_null_arcs, m_plane_of;
+  double m_seconds = 0;
+};
+
+} // namespace penumbra
