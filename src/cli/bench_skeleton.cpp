@@ -34,7 +34,10 @@ struct Row {
   std::array<double, 4> node_phase{};
   double node_seconds = 0, link_seconds = 0, inexact_link_seconds = 0;
   std::size_t inexact_violations = 0, inexact_differing = 0; ///< checker violations; (vertex, polygon) regions unlike the exact ones
-  long node_bytes = 0, link_bytes = 0;
+  std::size_t global_arcs = 0, gaps = 0; ///< arcs of the global skeleton; checker gaps (skeleton/check.hpp)
+  std::array<std::uint64_t, arc_type_count> arc_types{};
+  double arc_seconds = 0;
+  long node_bytes = 0, link_bytes = 0, arc_bytes = 0;
 };
 
 std::vector<int> parse_copies(const std::string& text) {
@@ -91,6 +94,18 @@ int bench_skeleton(const BenchOptions& o) {
     r.node_phase = nodes.phase_seconds();
     r.nodes = nodes.counts().total();
 
+    std::size_t heap_a = heap_in_use();
+    auto ta = Clock::now();
+    SkeletonArcs global = SkeletonArcs::build(sk, nodes);
+    auto tb = Clock::now();
+    r.arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap_a);
+    r.arc_seconds = std::chrono::duration<double>(tb - ta).count();
+    r.global_arcs = global.counts().total();
+    r.arc_types = global.counts().by_type;
+    std::vector<std::string> gaps;
+    r.violations += check_arcs(sk, nodes, global, &gaps).size();
+    r.gaps = gaps.size();
+
     std::size_t heap1 = heap_in_use();
     auto t2 = Clock::now();
     PointViewer viewer(sk);
@@ -138,18 +153,21 @@ int bench_skeleton(const BenchOptions& o) {
     }
     rows.push_back(r);
     if (!o.json)
-      std::cerr << "penumbra bench skeleton: " << copies << " room(s): nodes " << r.node_seconds << " s, links "
+      std::cerr << "penumbra bench skeleton: " << copies << " room(s): nodes " << r.node_seconds << " s, arcs "
+                << r.arc_seconds << " s, links "
                 << r.link_seconds << " s\n";
   }
 
   std::ostringstream csv;
   csv << "copies,polygons,vertices,edges,nodes,node_seconds,vv_seconds,face_seconds,vee_seconds,e4_seconds,node_bytes,"
-         "ev_arcs,vertex_polygon_links,link_seconds,link_bytes,violations,inexact_link_seconds,inexact_violations,"
+         "global_arcs,arcs_ev,arcs_eee,arcs_fv,arcs_fe,arc_seconds,arc_bytes,gaps,ev_arcs,vertex_polygon_links,link_seconds,link_bytes,violations,inexact_link_seconds,inexact_violations,"
          "inexact_differing_regions\n";
   for (const Row& r : rows)
     csv << r.copies << ',' << r.polygons << ',' << r.vertices << ',' << r.edges << ',' << r.nodes << ','
         << r.node_seconds << ',' << r.node_phase[0] << ',' << r.node_phase[1] << ',' << r.node_phase[2] << ','
-        << r.node_phase[3] << ',' << r.node_bytes << ',' << r.arcs << ',' << r.links << ',' << r.link_seconds << ','
+        << r.node_phase[3] << ',' << r.node_bytes << ',' << r.global_arcs << ',' << r.arc_types[0] << ','
+        << r.arc_types[1] << ',' << r.arc_types[2] << ',' << r.arc_types[3] << ',' << r.arc_seconds << ','
+        << r.arc_bytes << ',' << r.gaps << ',' << r.arcs << ',' << r.links << ',' << r.link_seconds << ','
         << r.link_bytes << ',' << r.violations << ',' << r.inexact_link_seconds << ',' << r.inexact_violations << ','
         << r.inexact_differing << '\n';
   write_text_file(o.out + "/bench_skeleton.csv", csv.str());
@@ -157,14 +175,17 @@ int bench_skeleton(const BenchOptions& o) {
   plot.title = "Visibility Skeleton of replicated furnished rooms: memory";
   plot.x_label = "rooms";
   plot.y_label = "heap bytes";
-  PlotSeries node_series{"nodes", {}, {}, true}, link_series{"vertex links (EV arcs)", {}, {}, true};
+  PlotSeries node_series{"nodes", {}, {}, true}, link_series{"vertex links (EV arcs)", {}, {}, true},
+      arc_series{"global arcs and their trees", {}, {}, true};
   for (const Row& r : rows) {
+    arc_series.x.push_back(r.copies);
+    arc_series.y.push_back(static_cast<double>(r.arc_bytes));
     node_series.x.push_back(r.copies);
     node_series.y.push_back(static_cast<double>(r.node_bytes));
     link_series.x.push_back(r.copies);
     link_series.y.push_back(static_cast<double>(r.link_bytes));
   }
-  plot.series = {node_series, link_series};
+  plot.series = {node_series, arc_series, link_series};
   write_text_file(o.out + "/bench_skeleton_memory.svg", plot.to_svg());
 
   if (o.json) {
@@ -178,6 +199,8 @@ int bench_skeleton(const BenchOptions& o) {
                    {"node_seconds", r.node_seconds},
                    {"node_phase_seconds", {{"vv", r.node_phase[0]}, {"face", r.node_phase[1]}, {"vee", r.node_phase[2]}, {"e4", r.node_phase[3]}}},
                    {"node_bytes", r.node_bytes},
+                   {"arcs", {{"total", r.global_arcs}, {"EV", r.arc_types[0]}, {"EEE", r.arc_types[1]}, {"Fv", r.arc_types[2]},
+                             {"FE", r.arc_types[3]}, {"seconds", r.arc_seconds}, {"bytes", r.arc_bytes}, {"gaps", r.gaps}}},
                    {"ev_arcs", r.arcs},
                    {"vertex_polygon_links", r.links},
                    {"link_seconds", r.link_seconds},
@@ -191,14 +214,17 @@ int bench_skeleton(const BenchOptions& o) {
   }
   std::cout << "penumbra bench skeleton: " << (o.scene.empty() ? std::string("the furnished room") : o.scene)
             << " replicated (memory: heap growth)\n\n"
-            << "| rooms | polygons | vertices | edges | nodes | node s (VV / face / VEE / E4) | node bytes | EV arcs "
-               "| links | link s | link bytes | violations | inexact link s | exact / inexact | inexact violations "
+            << "| rooms | polygons | vertices | edges | nodes | node s (VV / face / VEE / E4) | node bytes "
+               "| arcs (EV / EEE / Fv / FE) | arc s | arc bytes | gaps | link EV arcs | links | link s | link bytes | violations | inexact link s | exact / inexact | inexact violations "
                "| inexact regions differing |\n"
-            << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+            << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
+               "| --- | --- |\n";
   for (const Row& r : rows)
     std::cout << "| " << r.copies << " | " << r.polygons << " | " << r.vertices << " | " << r.edges << " | " << r.nodes
               << " | " << r.node_seconds << " (" << r.node_phase[0] << " / " << r.node_phase[1] << " / "
-              << r.node_phase[2] << " / " << r.node_phase[3] << ") | " << r.node_bytes << " | " << r.arcs << " | "
+              << r.node_phase[2] << " / " << r.node_phase[3] << ") | " << r.node_bytes << " | " << r.global_arcs << " ("
+              << r.arc_types[0] << " / " << r.arc_types[1] << " / " << r.arc_types[2] << " / " << r.arc_types[3]
+              << ") | " << r.arc_seconds << " | " << r.arc_bytes << " | " << r.gaps << " | " << r.arcs << " | "
               << r.links << " | " << r.link_seconds << " | " << r.link_bytes << " | " << r.violations << " | "
               << r.inexact_link_seconds << " | " << r.link_seconds / r.inexact_link_seconds << " | "
               << r.inexact_violations << " | " << r.inexact_differing << " |\n";

@@ -79,6 +79,7 @@ int run_skeleton(const SkeletonOptions& o) {
                  {"supports", supports},
                  {"degenerate_supports", ac.degenerate_supports},
                  {"lines_traced", ac.lines_traced},
+                 {"coincident_nodes", ac.coincident_nodes},
                  {"polygon_pairs", pair_links},
                  {"null_arcs", arcs.null_arcs().size()},
                  {"bytes", arcs.bytes()}};

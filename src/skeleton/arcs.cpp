@@ -261,6 +261,16 @@ private:
       return turn(x, y) > 0;
     };
     std::sort(dirs.begin(), dirs.end(), [&](const auto& x, const auto& y) { return before(x.first, y.first); });
+    // Nodes on one line of the pencil (distinct free segments of it): the first stands for them
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < dirs.size(); ++k) {
+      if (kept > 0 && turn(dirs[kept - 1].first, dirs[k].first) == 0 && sgn(dot(dirs[kept - 1].first, dirs[k].first)) > 0) {
+        ++counts.coincident_nodes;
+        continue;
+      }
+      dirs[kept++] = dirs[k];
+    }
+    dirs.resize(kept);
     std::size_t n = dirs.size();
     std::size_t intervals = wedge ? (n >= 1 ? n - 1 : 0) : n;
     for (std::size_t k = 0; k < intervals; ++k) {
@@ -270,10 +280,9 @@ private:
         mid = cross(nrm, x.first);
       else if (k + 1 == n)
         mid = x.first - y.first; // from the last direction half way round to the first
-      else if (turn(x.first, y.first) == 0)
-        continue; // one line twice (two nodes on it): no interval
       else
         mid = x.first + y.first;
+      if (mid.is_zero()) continue;
       MidLine line{c, mid, Rational(0), Rational(0)};
       if (wedge) {
         const Point_3& e0 = m_s.point(edge(a.edges[0]).v0);
@@ -301,7 +310,10 @@ private:
     }
     std::sort(at.begin(), at.end(), [](const auto& x, const auto& y) { return compare(x.first, y.first) < 0; });
     for (std::size_t k = 0; k + 1 < at.size(); ++k) {
-      if (compare(at[k].first, at[k + 1].first) == 0) continue;
+      if (compare(at[k].first, at[k + 1].first) == 0) {
+        ++counts.coincident_nodes;
+        continue;
+      }
       Point_3 x = p[0] + rational_between(at[k].first, at[k + 1].first) * u[0];
       Vector_3 d = cross(cross(p[1] - x, u[1]), cross(p[2] - x, u[2]));
       if (d.is_zero() || cross(d, u[1]).is_zero() || cross(d, u[2]).is_zero()) continue;

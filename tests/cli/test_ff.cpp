@@ -221,12 +221,16 @@ TEST_CASE("bench skeleton: replicated rooms, no violations, exact copies", "[cli
   for (const nlohmann::json& row : j) {
     CHECK(row["violations"] == 0);
     CHECK(row["ev_arcs"].get<int>() > 0);
+    CHECK(row["arcs"]["total"].get<int>() > 0);
   }
   // One copy: the same nodes as `penumbra skeleton` finds in the file
   RunResult sk = run_cli("skeleton --json " + shell_quote(source_path(sanitized_build ? "degenerate_scenes/box_in_box.obj"
                                                                                      : "scenes/furnished_room.obj")));
   REQUIRE(sk.status == 0);
-  CHECK(nlohmann::json::parse(sk.out)["nodes"]["total"] == j[0]["nodes"]);
+  nlohmann::json skj = nlohmann::json::parse(sk.out);
+  CHECK(skj["nodes"]["total"] == j[0]["nodes"]);
+  CHECK(skj["arcs"]["total"] == j[0]["arcs"]["total"]);
+  CHECK(skj["arcs"]["by_type"]["EV"] == j[0]["arcs"]["EV"]);
   for (const char* bad : {"0", "1,x", "", "65"}) {
     RunResult b = run_cli(std::string("bench skeleton --copies '") + bad + "' --out " + shell_quote(out.string()));
     INFO(bad << ": " << b.err);
