@@ -236,6 +236,107 @@ void expect_counts(const Built& b, const std::array<std::uint64_t, node_type_cou
 
 } // namespace
 
+namespace {
+
+// Arcs (skeleton/arcs.hpp): hand counts, the strict checker where every contact is tangent, lines
+// sampled inside every pencil arc, invariance of the counts.
+
+SkeletonArcs arcs_of(const Built& b) { return SkeletonArcs::build(*b.skeleton, b.nodes); }
+
+/// The strict checker (catalogue and extremity rules as violations): nothing to report.
+void require_strict(const Built& b, const SkeletonArcs& arcs) {
+  std::vector<std::string> v = check_arcs(*b.skeleton, b.nodes, arcs);
+  std::ostringstream all;
+  for (const std::string& s : v) all << s << '\n';
+  INFO(all.str());
+  REQUIRE(v.empty());
+}
+
+/// Lines strictly inside each pencil arc (EV, Fv, FE), between its end nodes' directions and the
+/// traced one, traced exactly without the BVH: the support's generators are tangent contacts on a
+/// free segment, and the extremities are the arc's. A node missing inside an arc shows here.
+void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
+  const SkeletonScene& s = *b.skeleton;
+  for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
+    const Arc& a = arcs.arcs()[i];
+    if (a.support.type == ArcType::EEE) continue;
+    Vector_3 nrm;
+    if (a.support.type == ArcType::EV) {
+      const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
+      nrm = cross(s.point(e.v0) - a.point, s.point(e.v1) - a.point);
+    } else {
+      nrm = s.faces()[static_cast<std::size_t>(a.support.plane)].normal;
+    }
+    auto turn = [&](const Vector_3& x, const Vector_3& y) { return sgn(dot(nrm, cross(x, y))); };
+    std::array<Vector_3, 2> end;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const QuadraticVector_3& q = b.nodes.nodes()[static_cast<std::size_t>(a.nodes[k])].direction;
+      end[k] = Vector_3{q.x.rational_part(), q.y.rational_part(), q.z.rational_part()};
+    }
+    if (turn(end[0], a.direction) < 0) end[0] = Rational(-1) * end[0];
+    if (turn(a.direction, end[1]) < 0) end[1] = Rational(-1) * end[1];
+    REQUIRE(turn(end[0], a.direction) > 0);
+    REQUIRE(turn(a.direction, end[1]) > 0);
+    for (int k = 0; k < per_arc; ++k) {
+      int x = 1 + k % 5, y = 1 + (3 * k) % 7;
+      Vector_3 d = k % 2 == 0 ? Rational(x) * end[0] + Rational(y) * a.direction
+                              : Rational(x) * a.direction + Rational(y) * end[1];
+      Rational hi(0);
+      if (a.support.type == ArcType::EV) {
+        const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
+        Vector_3 u = s.point(e.v1) - s.point(e.v0), du = cross(d, u);
+        hi = dot(cross(s.point(e.v0) - a.point, u), du) / dot(du, du);
+      }
+      TraceResult<Rational> r = trace_line(*b.skeleton, TraceLine<Rational>{a.point, d}, Rational(0), hi, {}, {}, false);
+      INFO("arc " << i << " " << to_string(a.support) << ", sample " << k);
+      REQUIRE(!r.blocked);
+      if (a.support.vertex >= 0)
+        REQUIRE(std::binary_search(r.vertices.begin(), r.vertices.end(), a.support.vertex));
+      if (a.support.edges[0] >= 0)
+        REQUIRE(std::binary_search(r.edges.begin(), r.edges.end(), a.support.edges[0]));
+      std::array<int, 2> ext{std::min(r.extremity_lo, r.extremity_hi), std::max(r.extremity_lo, r.extremity_hi)};
+      REQUIRE(ext == a.extremities);
+    }
+  }
+}
+
+std::string describe(const ArcCounts& c) {
+  std::ostringstream os;
+  for (ArcType t : all_arc_types) os << to_string(t) << ' ' << c[t] << ' ';
+  for (Degeneracy d : DegeneracyCounts::all())
+    if (c.by_tag[d] > 0) os << to_string(d) << ' ' << c.by_tag[d] << ' ';
+  return os.str();
+}
+
+void require_same_arc_counts(const ArcCounts& a, const ArcCounts& b) {
+  INFO(describe(a) << "\nvs\n" << describe(b));
+  REQUIRE(a.by_type == b.by_type);
+  for (Degeneracy d : DegeneracyCounts::all()) REQUIRE(a.by_tag[d] == b.by_tag[d]);
+}
+
+/// Triangles in separate slabs of z (apart, so every contact is tangent), on a small lattice.
+rc::Gen<std::string> separated_triangles(int count) {
+  return rc::gen::exec([count] {
+    std::ostringstream obj;
+    obj << "mtllib std.mtl\n";
+    for (int i = 0; i < count; ++i) {
+      auto tri = *rc::gen::suchThat(rc::gen::tuple(lattice_point(3), lattice_point(3), lattice_point(3)),
+                                    [](const std::tuple<Point_3, Point_3, Point_3>& t) {
+                                      return !collinear(std::get<0>(t), std::get<1>(t), std::get<2>(t));
+                                    });
+      obj << "o t" << i << "\nusemtl " << (i == 0 ? "light" : "white") << "\n";
+      for (const Point_3& p : {std::get<0>(tri), std::get<1>(tri), std::get<2>(tri)}) {
+        double z = 2 * i + (to_real(p.z) + 3) / 8; // in [2i, 2i + 3/4], printed exactly
+        obj << "v " << to_string(p.x) << ' ' << to_string(p.y) << ' ' << z << "\n";
+      }
+      obj << "f -3 -2 -1\n";
+    }
+    return obj.str();
+  });
+}
+
+} // namespace
+
 TEST_CASE("two parallel triangles: 15 VV nodes, nothing else", "[skeleton][nodes]") {
   auto b = build(two_triangles);
   expect_counts(*b, {15, 0, 0, 0, 0, 0}, 6, 6);
@@ -290,12 +391,13 @@ TEST_CASE("tangency at a cube corner and along a boundary edge", "[skeleton][tan
   CHECK(edge_tangency(s, floor_edge, Vector_3{0, -1, 1}) == Tangency::tangent);
 }
 
-TEST_CASE("node counts are invariant under exact motions", "[skeleton][nodes][prop]") {
-  const std::pair<const char*, std::string> scenes[] = {{"two triangles: same counts by type and tag", two_triangles},
+TEST_CASE("node and arc counts are invariant under exact motions", "[skeleton][nodes][prop]") {
+  const std::pair<const char*, std::string> scenes[] = {{"two triangles: same node and arc counts by type and tag", two_triangles},
                                                         {"triangle over a square: same counts", triangle_over_square},
                                                         {"cube on a floor: same counts", cube_on_floor()}};
   for (const auto& [name, text] : scenes) {
     auto base = build(text);
+    SkeletonArcs base_arcs = SkeletonArcs::build(*base->skeleton, base->nodes);
     // One property per scene, each under its own name (a Catch section runs once per name)
     rc::prop(name, [&, &text = text] {
       ExactTransform t = *exact_transform();
@@ -304,6 +406,7 @@ TEST_CASE("node counts are invariant under exact motions", "[skeleton][nodes][pr
       RC_ASSERT(a.by_type == c.by_type);
       for (Degeneracy d : DegeneracyCounts::all()) RC_ASSERT(a.by_tag[d] == c.by_tag[d]);
       RC_ASSERT(a.e4_infinite_families == c.e4_infinite_families);
+      require_same_arc_counts(base_arcs.counts(), SkeletonArcs::build(*moved->skeleton, moved->nodes).counts());
     });
   }
 }
@@ -315,7 +418,7 @@ TEST_CASE("the BVH proposes every face the exact trace needs", "[skeleton][nodes
   }
 }
 
-TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance", "[skeleton][nodes][cornell]") {
+TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance of node and arc counts", "[skeleton][nodes][cornell]") {
   auto b = build(cornell_text(), {}, scenes_mtl());
   check_all(*b);
   const NodeCounts& c = b->nodes.counts();
@@ -332,6 +435,8 @@ TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance", "[ske
   auto moved = build(transform_obj_text(cornell_text(), t), {}, scenes_mtl());
   CHECK(moved->nodes.counts().by_type == c.by_type);
   for (Degeneracy d : DegeneracyCounts::all()) CHECK(moved->nodes.counts().by_tag[d] == c.by_tag[d]);
+  require_same_arc_counts(SkeletonArcs::build(*b->skeleton, b->nodes).counts(),
+                          SkeletonArcs::build(*moved->skeleton, moved->nodes).counts());
 }
 
 TEST_CASE("penumbra skeleton --json counts nodes; --check passes", "[skeleton][cli]") {
@@ -480,108 +585,6 @@ TEST_CASE("E5: five edges on one line are one node tagged many_edges", "[skeleto
   CHECK(std::find(n.tags.begin(), n.tags.end(), Degeneracy::many_edges) != n.tags.end());
 }
 
-// ---------------------------------------------------------------------------------------------
-// Arcs (skeleton/arcs.hpp): hand counts, the strict checker where every contact is tangent, lines
-// sampled inside every pencil arc, invariance of the counts.
-
-namespace {
-
-SkeletonArcs arcs_of(const Built& b) { return SkeletonArcs::build(*b.skeleton, b.nodes); }
-
-/// The strict checker (catalogue and extremity rules as violations): nothing to report.
-void require_strict(const Built& b, const SkeletonArcs& arcs) {
-  std::vector<std::string> v = check_arcs(*b.skeleton, b.nodes, arcs);
-  std::ostringstream all;
-  for (const std::string& s : v) all << s << '\n';
-  INFO(all.str());
-  REQUIRE(v.empty());
-}
-
-/// Lines strictly inside each pencil arc (EV, Fv, FE), between its end nodes' directions and the
-/// traced one, traced exactly without the BVH: the support's generators are tangent contacts on a
-/// free segment, and the extremities are the arc's. A node missing inside an arc shows here.
-void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
-  const SkeletonScene& s = *b.skeleton;
-  for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
-    const Arc& a = arcs.arcs()[i];
-    if (a.support.type == ArcType::EEE) continue;
-    Vector_3 nrm;
-    if (a.support.type == ArcType::EV) {
-      const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
-      nrm = cross(s.point(e.v0) - a.point, s.point(e.v1) - a.point);
-    } else {
-      nrm = s.faces()[static_cast<std::size_t>(a.support.plane)].normal;
-    }
-    auto turn = [&](const Vector_3& x, const Vector_3& y) { return sgn(dot(nrm, cross(x, y))); };
-    std::array<Vector_3, 2> end;
-    for (std::size_t k = 0; k < 2; ++k) {
-      const QuadraticVector_3& q = b.nodes.nodes()[static_cast<std::size_t>(a.nodes[k])].direction;
-      end[k] = Vector_3{q.x.rational_part(), q.y.rational_part(), q.z.rational_part()};
-    }
-    if (turn(end[0], a.direction) < 0) end[0] = Rational(-1) * end[0];
-    if (turn(a.direction, end[1]) < 0) end[1] = Rational(-1) * end[1];
-    REQUIRE(turn(end[0], a.direction) > 0);
-    REQUIRE(turn(a.direction, end[1]) > 0);
-    for (int k = 0; k < per_arc; ++k) {
-      int x = 1 + k % 5, y = 1 + (3 * k) % 7;
-      Vector_3 d = k % 2 == 0 ? Rational(x) * end[0] + Rational(y) * a.direction
-                              : Rational(x) * a.direction + Rational(y) * end[1];
-      Rational hi(0);
-      if (a.support.type == ArcType::EV) {
-        const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
-        Vector_3 u = s.point(e.v1) - s.point(e.v0), du = cross(d, u);
-        hi = dot(cross(s.point(e.v0) - a.point, u), du) / dot(du, du);
-      }
-      TraceResult<Rational> r = trace_line(*b.skeleton, TraceLine<Rational>{a.point, d}, Rational(0), hi, {}, {}, false);
-      INFO("arc " << i << " " << to_string(a.support) << ", sample " << k);
-      REQUIRE(!r.blocked);
-      if (a.support.vertex >= 0)
-        REQUIRE(std::binary_search(r.vertices.begin(), r.vertices.end(), a.support.vertex));
-      if (a.support.edges[0] >= 0)
-        REQUIRE(std::binary_search(r.edges.begin(), r.edges.end(), a.support.edges[0]));
-      std::array<int, 2> ext{std::min(r.extremity_lo, r.extremity_hi), std::max(r.extremity_lo, r.extremity_hi)};
-      REQUIRE(ext == a.extremities);
-    }
-  }
-}
-
-std::string describe(const ArcCounts& c) {
-  std::ostringstream os;
-  for (ArcType t : all_arc_types) os << to_string(t) << ' ' << c[t] << ' ';
-  for (Degeneracy d : DegeneracyCounts::all())
-    if (c.by_tag[d] > 0) os << to_string(d) << ' ' << c.by_tag[d] << ' ';
-  return os.str();
-}
-
-void require_same_arc_counts(const ArcCounts& a, const ArcCounts& b) {
-  INFO(describe(a) << "\nvs\n" << describe(b));
-  REQUIRE(a.by_type == b.by_type);
-  for (Degeneracy d : DegeneracyCounts::all()) REQUIRE(a.by_tag[d] == b.by_tag[d]);
-}
-
-/// Triangles in separate slabs of z (apart, so every contact is tangent), on a small lattice.
-rc::Gen<std::string> separated_triangles(int count) {
-  return rc::gen::exec([count] {
-    std::ostringstream obj;
-    obj << "mtllib std.mtl\n";
-    for (int i = 0; i < count; ++i) {
-      auto tri = *rc::gen::suchThat(rc::gen::tuple(lattice_point(3), lattice_point(3), lattice_point(3)),
-                                    [](const std::tuple<Point_3, Point_3, Point_3>& t) {
-                                      return !collinear(std::get<0>(t), std::get<1>(t), std::get<2>(t));
-                                    });
-      obj << "o t" << i << "\nusemtl " << (i == 0 ? "light" : "white") << "\n";
-      for (const Point_3& p : {std::get<0>(tri), std::get<1>(tri), std::get<2>(tri)}) {
-        double z = 2 * i + (to_real(p.z) + 3) / 8; // in [2i, 2i + 3/4], printed exactly
-        obj << "v " << to_string(p.x) << ' ' << to_string(p.y) << ' ' << z << "\n";
-      }
-      obj << "f -3 -2 -1\n";
-    }
-    return obj.str();
-  });
-}
-
-} // namespace
-
 TEST_CASE("two parallel triangles: 18 EV arcs across, 12 Fv arcs in the planes", "[skeleton][arcs]") {
   // Hand count. Each of the 9 VV lines across (vertex a of T1, b of T2) relaxes to EV(b, e) for the
   // two edges e of T1 at a, and EV(a, e') for the two of T2 at b: 9 + 9 fans EV(b, e), each holding
@@ -632,24 +635,9 @@ TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box"
       if (q >= 0) CHECK(arcs.polygon_links(q).at(static_cast<int>(p)) == list);
 }
 
-TEST_CASE("arc counts are invariant under exact motions", "[skeleton][arcs][prop]") {
-  const std::pair<const char*, std::string> scenes[] = {{"two triangles: same arc counts", two_triangles},
-                                                        {"triangle over a square: same arc counts", triangle_over_square},
-                                                        {"cube on a floor: same arc counts", cube_on_floor()}};
-  for (const auto& [name, text] : scenes) {
-    auto base = build(text);
-    SkeletonArcs a = arcs_of(*base);
-    rc::prop(name, [&, &text = text] {
-      ExactTransform t = *exact_transform();
-      auto moved = build(transform_obj_text(text, t));
-      require_same_arc_counts(a.counts(), arcs_of(*moved).counts());
-    });
-  }
-}
-
 TEST_CASE("random separated triangles: strict arc checker, sampled lines, invariance", "[skeleton][arcs][prop]") {
   rc::prop("arcs of thin triangles apart are complete and frame-independent", [] {
-    std::string obj = *separated_triangles(3);
+    std::string obj = *separated_triangles(sanitized_build ? 2 : 3);
     auto b = build(obj);
     SkeletonArcs arcs = arcs_of(*b);
     require_strict(*b, arcs);
