@@ -72,7 +72,7 @@ int run_skeleton(const SkeletonOptions& o) {
     j["polygons"] = scene.polygons.size();
     j["vertices"] = sk.vertices().size();
     j["edges"] = sk.edges().size();
-    j["nodes"] = {{"total", c.total()}, {"by_type", types}};
+    j["nodes"] = {{"total", c.total()}, {"by_type", types}, {"at_generator", c.at_generator}};
     j["arcs"] = {{"total", ac.total()},
                  {"by_type", arc_types},
                  {"degeneracies", arc_tags},
@@ -110,7 +110,8 @@ int run_skeleton(const SkeletonOptions& o) {
               << links.links << " (vertex, polygon) pairs; " << viewer.creases().size() << " creases\n  degeneracies:";
     for (Degeneracy d : DegeneracyCounts::all())
       if (c.by_tag[d] > 0) std::cout << ' ' << to_string(d) << ' ' << c.by_tag[d];
-    std::cout << "\n  E4 families with infinitely many lines " << c.e4_infinite_families << '\n';
+    std::cout << "\n  E4 families with infinitely many lines " << c.e4_infinite_families << "; nodes landing at a generator "
+              << c.at_generator << '\n';
     std::cout << "  bytes    " << nodes.bytes() << " nodes, " << arcs.bytes() << " arcs\n  seconds  " << build
               << " nodes, " << arc_seconds << " arcs, " << link_seconds
               << " vertex links (load " << load << ")\n";

@@ -264,8 +264,29 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
   };
   for (std::size_t n = 0; n < ns.size(); ++n) {
     const Node& node = ns[n];
-    if (!node.tags.empty() || !node.faces.empty()) continue;
-    auto silhouette = [&](int e, const Vector_3& d) { return edge_tangency(s, e, d) == Tangency::tangent ? 1u : 0u; };
+    if (!node.tags.empty() || !node.faces.empty() || node.lo.at_generator || node.hi.at_generator) continue;
+    // Sliding a generator at an end of the span along an edge e at it, lines towards the span
+    // (direction `to_span`) meet e: a silhouette e keeps them going (one arc); a crossing e ends
+    // their free segment there when the span side is in front of both its faces (one arc, e at the
+    // extremity); otherwise they run into the object (none). A generator inside the span slides
+    // only along silhouettes.
+    // (A vertex where several sheets meet, or an edge of more than two faces, has no rule: lines
+    // sliding from it pass between the sheets or into them, as the local order of sheets says.)
+    auto manifold = [&](int v) {
+      const SkeletonVertex& sv = s.vertices()[static_cast<std::size_t>(v)];
+      if (sv.fans.size() != 1) return false;
+      for (int e : sv.edges)
+        if (s.edges()[static_cast<std::size_t>(e)].faces.size() > 2) return false;
+      return true;
+    };
+    auto expected = [&](int e, const Vector_3& to_span, bool span_end) -> std::size_t {
+      Tangency k = edge_tangency(s, e, to_span);
+      if (k == Tangency::tangent) return 1;
+      if (k != Tangency::crossing || !span_end) return 0;
+      for (int f : s.edges()[static_cast<std::size_t>(e)].faces)
+        if (sgn(dot(s.faces()[static_cast<std::size_t>(f)].normal, to_span)) <= 0) return 0;
+      return 1;
+    };
     auto ends_at = [&](int e, int v) {
       const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(e)];
       return edge.v0 == v || edge.v1 == v;
@@ -273,13 +294,14 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
     if (node.type == NodeType::VV && node.vertices.size() == 2 && node.edges.empty()) {
       for (int k = 0; k < 2; ++k) {
         int v1 = node.vertices[static_cast<std::size_t>(k)], v2 = node.vertices[static_cast<std::size_t>(1 - k)];
+        if (!manifold(v1)) continue;
         Vector_3 d = s.point(v2) - s.point(v1);
         for (int e : s.vertices()[static_cast<std::size_t>(v1)].edges) {
           if (ends_at(e, v2)) continue;
           ArcSupport support{ArcType::EV, v2, {e, -1, -1}, -1};
           if (cross(d, s.point(s.edges()[static_cast<std::size_t>(e)].v0) - s.point(s.edges()[static_cast<std::size_t>(e)].v1)).is_zero())
             continue;
-          std::size_t want = silhouette(e, d);
+          std::size_t want = expected(e, d, true);
           expect(n, support, want, want);
         }
       }
@@ -288,8 +310,14 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
       expect(n, ArcSupport{ArcType::EV, v, {e1, -1, -1}, -1}, 1, 2);
       expect(n, ArcSupport{ArcType::EV, v, {e2, -1, -1}, -1}, 1, 2);
       Vector_3 d{node.direction.x.rational_part(), node.direction.y.rational_part(), node.direction.z.rational_part()};
+      // v at an end of the span: the other generators all on one side of it
+      int side1 = static_cast<int>(sign_of(node.edge_t[0] - node.vertex_t[0]));
+      int side2 = static_cast<int>(sign_of(node.edge_t[1] - node.vertex_t[0]));
+      bool span_end = side1 == side2;
+      Vector_3 to_span = side1 > 0 ? d : Rational(-1) * d;
       for (int e : s.vertices()[static_cast<std::size_t>(v)].edges) {
-        std::size_t want = silhouette(e, d);
+        if (!manifold(v)) break;
+        std::size_t want = expected(e, to_span, span_end);
         expect(n, sorted3(e, e1, e2), want, want);
       }
     } else if (node.type == NodeType::E4 && node.edges.size() == 4) {

@@ -21,7 +21,36 @@ template <class N>
 struct Event {
   N t;
   int polygon; ///< for blocks: the polygon hit
+  enum class Kind { face, vertex, edge } kind = Kind::face;
+  int element = -1; ///< the face crossed inside, or the vertex or edge crossed
 };
+
+/// Whether the ray from a block in direction `dir` leaves strictly to the front of every face that
+/// makes the block: the face crossed inside; the faces of the vertex's closed fans; the edge's
+/// faces. Then the free segment may end at that block with the ray's side free (a generator at the
+/// extremity); behind some face the ray runs into the object (or under a one-sided polygon).
+template <class N, class V>
+bool leaves_to_front(const SkeletonScene& s, const Event<N>& b, const V& dir) {
+  using L = Exact3<N>;
+  auto front = [&](int f) {
+    return sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(f)].normal), dir)) > 0;
+  };
+  switch (b.kind) {
+  case Event<N>::Kind::face:
+    return front(b.element);
+  case Event<N>::Kind::vertex:
+    for (const VertexFan& fan : s.vertices()[static_cast<std::size_t>(b.element)].fans)
+      if (fan.closed)
+        for (int f : fan.faces)
+          if (!front(f)) return false;
+    return true;
+  case Event<N>::Kind::edge:
+    for (int f : s.edges()[static_cast<std::size_t>(b.element)].faces)
+      if (!front(f)) return false;
+    return true;
+  }
+  return false;
+}
 
 /// A line in face f's plane: its vertices on the line and the sides it crosses at an interior
 /// point, with their parameters; the hull of the parameters.
@@ -103,7 +132,7 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
       case Location::Kind::outside:
         break;
       case Location::Kind::inside:
-        blocks.push_back({t, f});
+        blocks.push_back({t, f, Event<N>::Kind::face, f});
         break;
       case Location::Kind::on_vertex:
         vertex_contacts.emplace(face.vertices[static_cast<std::size_t>(loc.index)], t);
@@ -128,7 +157,8 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
   for (const auto& [v, t] : vertex_contacts) {
     Tangency k = vertex_tangency(s, v, line.d);
     vertex_kind[v] = k;
-    if (k == Tangency::crossing) blocks.push_back({t, smallest_face(s.vertices()[static_cast<std::size_t>(v)].faces)});
+    if (k == Tangency::crossing)
+      blocks.push_back({t, smallest_face(s.vertices()[static_cast<std::size_t>(v)].faces), Event<N>::Kind::vertex, v});
   }
   std::map<int, Tangency> edge_kind;
   for (auto* contacts : {&edge_contacts, &in_plane_edges}) {
@@ -136,17 +166,24 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
       if (edge_kind.count(e)) continue;
       Tangency k = edge_tangency(s, e, line.d);
       edge_kind[e] = k;
-      if (k == Tangency::crossing) blocks.push_back({t, smallest_face(s.edges()[static_cast<std::size_t>(e)].faces)});
+      if (k == Tangency::crossing)
+        blocks.push_back({t, smallest_face(s.edges()[static_cast<std::size_t>(e)].faces), Event<N>::Kind::edge, e});
     }
   }
 
-  // The free segment: nearest blocks beyond the span on each side
+  // The free segment: nearest blocks beyond the span on each side. A block at an end of a span of
+  // positive length ends the free segment there if the span's side is free of it
+  bool positive = compare_n(span_lo, span_hi) < 0;
+  V minus_d = N(-1) * line.d;
   for (const Event<N>& b : blocks) {
-    if (compare_n(b.t, span_lo) >= 0 && compare_n(b.t, span_hi) <= 0) {
+    int c_lo = compare_n(b.t, span_lo), c_hi = compare_n(b.t, span_hi);
+    bool at_lo = positive && c_lo == 0 && leaves_to_front(s, b, line.d);
+    bool at_hi = positive && c_hi == 0 && leaves_to_front(s, b, minus_d);
+    if (c_lo >= 0 && c_hi <= 0 && !at_lo && !at_hi) {
       out.blocked = true;
       return out;
     }
-    if (compare_n(b.t, span_lo) < 0) {
+    if (c_lo <= 0 && !at_hi) {
       int c = out.lo ? compare_n(b.t, *out.lo) : 1;
       if (c > 0 || (c == 0 && b.polygon < out.extremity_lo)) {
         out.lo = b.t;
@@ -164,15 +201,22 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
     return (!out.lo || compare_n(t, *out.lo) > 0) && (!out.hi || compare_n(t, *out.hi) < 0);
   };
 
-  // Contacts inside the free segment
+  // Contacts inside the free segment, and at its ends (where it ends at a vertex or an edge, that
+  // contact is a generator at the extremity)
+  auto at_end = [&](const N& t) {
+    bool lo_end = out.lo && compare_n(t, *out.lo) == 0, hi_end = out.hi && compare_n(t, *out.hi) == 0;
+    out.lo_at_generator = out.lo_at_generator || lo_end;
+    out.hi_at_generator = out.hi_at_generator || hi_end;
+    return lo_end || hi_end;
+  };
   for (const auto& [v, t] : vertex_contacts) {
-    if (!inside(t)) continue;
+    if (!inside(t) && !at_end(t)) continue;
     out.vertices.push_back(v);
     out.vertex_t.push_back(t);
     out.grazing_vertex = out.grazing_vertex || vertex_kind[v] == Tangency::grazing;
   }
   for (const auto& [e, t] : edge_contacts) {
-    if (!inside(t)) continue;
+    if (!inside(t) && (edge_kind[e] == Tangency::grazing || !at_end(t))) continue;
     if (edge_kind[e] == Tangency::grazing)
       out.in_plane_edges.push_back(e);
     else {

@@ -141,6 +141,8 @@ void Finder::consider(const TraceLine<N>& line, const N& lo, const N& hi, const 
   n.hi.polygon = r.extremity_hi;
   if (r.lo) n.lo.t = to_q(*r.lo);
   if (r.hi) n.hi.t = to_q(*r.hi);
+  n.lo.at_generator = r.lo_at_generator;
+  n.hi.at_generator = r.hi_at_generator;
 
   // Degeneracy tags
   std::set<Degeneracy> tags;
@@ -193,14 +195,15 @@ void Finder::vee() {
   for (std::size_t v = 0; v < nv; ++v) {
     if (m_s.vertices()[v].faces.empty()) continue;
     const Point_3& p = m_s.point(static_cast<int>(v));
-    // Edges off v whose plane with v does not separate their faces
+    // Edges off v's line. A silhouette edge (its plane with v does not separate its faces) can be
+    // met anywhere on the free segment, an edge seen crossing only at an end of it (the line lands
+    // on the object there: the trace decides)
     std::vector<int> seen;
     std::vector<Vector_3> normal(ne);
     for (std::size_t e = 0; e < ne; ++e) {
       const Point_3 &a = m_s.point(edges[e].v0), &b = m_s.point(edges[e].v1);
       normal[e] = cross(a - p, b - p);
       if (normal[e].is_zero()) continue;
-      if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing) continue;
       seen.push_back(static_cast<int>(e));
     }
     for (std::size_t i = 0; i < seen.size(); ++i) {
@@ -447,6 +450,7 @@ SkeletonNodes SkeletonNodes::find(const SkeletonScene& scene, const NodeFinderOp
   });
   for (const Node& n : out.m_nodes) {
     ++out.m_counts.by_type[static_cast<std::size_t>(n.type)];
+    if (n.lo.at_generator || n.hi.at_generator) ++out.m_counts.at_generator;
     for (Degeneracy d : n.tags) out.m_counts.by_tag.add(d);
   }
   out.m_counts.e4_infinite_families = finder.infinite_families;
@@ -498,9 +502,13 @@ bool SkeletonNodes::is_valid(std::ostream* why) const {
       return fail("node " + std::to_string(i) + ": tags not sorted and unique");
     if (n.direction.is_zero()) return fail("node " + std::to_string(i) + ": zero direction");
     for (const auto* ts : {&n.vertex_t, &n.edge_t})
-      for (const QuadraticNumber& t : *ts)
-        if ((n.lo.t && compare(t, *n.lo.t) <= 0) || (n.hi.t && compare(t, *n.hi.t) >= 0))
+      for (const QuadraticNumber& t : *ts) {
+        auto sign3 = [](std::strong_ordering c) { return c < 0 ? -1 : c > 0 ? 1 : 0; };
+        int lo = n.lo.t ? sign3(compare(t, *n.lo.t)) : 1;
+        int hi = n.hi.t ? sign3(compare(t, *n.hi.t)) : -1;
+        if (lo < 0 || hi > 0 || (lo == 0 && !n.lo.at_generator) || (hi == 0 && !n.hi.at_generator))
           return fail("node " + std::to_string(i) + ": a generator outside its free segment");
+      }
     if (i > 0) {
       const Node& p = m_nodes[i - 1];
       if (std::tie(p.type, p.vertices, p.edges, p.faces) == std::tie(n.type, n.vertices, n.edges, n.faces) &&

@@ -74,8 +74,11 @@ const char* triangle_over_square = "mtllib std.mtl\no s\nusemtl white\nv 0 0 0\n
 //   corners as limits: 6, coplanar_generators and grazing.
 // - VV top-bottom (4 vertical edges, 8 side diagonals, 4 body diagonals): every such line passes
 //   through a bottom vertex b, which lies inside the floor polygon, and leaves the floor's plane
-//   there: the floor is crossed at a generator, so none is a node (body diagonals also enter the
-//   cube). 0.
+//   there: the free segment ends at the generator b (the line lands on the floor, from above, in
+//   front of it). Vertical edges and side diagonals run in side planes and are free above b: 12
+//   nodes, lower extremity the floor at b, coplanar_generators (the side planes), grazing (vertices
+//   in those planes); a vertical edge line is in two side planes. Body diagonals enter the cube
+//   between their generators (behind its faces at b): not nodes. 12.
 // - VV floor corner - top vertex: the line C-t is tangent at t iff the ray from t towards C does
 //   not point into the cube, i.e. unless both its x and y components point inwards at t. From C1
 //   that excludes only t = (4,5,2); from C2 (2,5,2); from C3 (2,3,2); from C4 (4,3,2): 4 x 3 = 12.
@@ -91,10 +94,10 @@ const char* triangle_over_square = "mtllib std.mtl\no s\nusemtl white\nv 0 0 0\n
 //   (grazing); the ones running over the face graze it and the vertical edge they cross.
 // - FEE: the two piercing points of a side face span its bottom edge line: VV. 0.
 // - FF: intersections of non-parallel face planes meeting both faces are cube edge lines. Top and
-//   bottom edges hold two vertices on their free segment: VV. A vertical edge line is blocked by
-//   the floor at its bottom vertex b; above b its free segment holds the top vertex and runs in the
-//   two side planes: FF, lower extremity the floor, grazing at t. 4.
-// Total 46 VV + 16 FvE + 4 FF = 66; coplanar_generators 34, grazing 54.
+//   bottom edges hold two vertices on their free segment: VV. A vertical edge line ends at b on the
+//   floor, so b is on its free segment as a generator at the extremity: VV (above). 0.
+// Total 58 VV + 16 FvE = 74; coplanar_generators 46 (the 34 in-plane lines, the 12 top-bottom),
+// grazing 62 (the 28 + 6 in-plane, the 12 top-bottom, the 16 FvE).
 std::string cube_on_floor() {
   return "mtllib std.mtl\no floor\nusemtl white\nv 0 0 0\nv 8 0 0\nv 8 8 0\nv 0 8 0\nf 1 2 3 4\n"
          "o cube\nusemtl light\n"
@@ -350,15 +353,26 @@ TEST_CASE("triangle over a square: 21 VV nodes", "[skeleton][nodes]") {
   expect_counts(*build(triangle_over_square), {21, 0, 0, 0, 0, 0}, 9, 9);
 }
 
-TEST_CASE("cube on a floor: 46 VV, 16 FvE, 4 FF", "[skeleton][nodes][degenerate]") {
+TEST_CASE("cube on a floor: 58 VV, 16 FvE", "[skeleton][nodes][degenerate]") {
   auto b = build(cube_on_floor());
-  expect_counts(*b, {46, 0, 0, 16, 0, 4}, 34, 54);
-  // The vertical edge lines end on the floor below
-  for (const Node& n : b->nodes.nodes())
-    if (n.type == NodeType::FF) {
-      CHECK(std::min(n.lo.polygon, n.hi.polygon) == -1);
-      CHECK(std::max(n.lo.polygon, n.hi.polygon) == 0);
-    }
+  expect_counts(*b, {58, 0, 0, 16, 0, 0}, 46, 62);
+  // The 12 top-bottom lines land on the floor at their bottom vertex (scene vertices 4-7; tops 8-11)
+  std::size_t landing = 0;
+  for (const Node& n : b->nodes.nodes()) {
+    bool top_bottom = n.vertices.size() == 2 && n.vertices[0] >= 4 && n.vertices[0] < 8 && n.vertices[1] >= 8;
+    INFO("vertices " << n.vertices[0]);
+    CHECK(top_bottom == (n.lo.at_generator || n.hi.at_generator));
+    if (!top_bottom) continue;
+    ++landing;
+    const NodeExtremity& end = n.lo.at_generator ? n.lo : n.hi;
+    const NodeExtremity& open = n.lo.at_generator ? n.hi : n.lo;
+    CHECK(end.polygon == 0);
+    REQUIRE(end.t.has_value());
+    CHECK(*end.t == n.vertex_t[0]); // at the bottom vertex
+    CHECK(open.polygon == -1);
+  }
+  CHECK(landing == 12);
+  CHECK(b->nodes.counts().at_generator == 12);
 }
 
 TEST_CASE("tangency at a cube corner and along a boundary edge", "[skeleton][tangency]") {
@@ -449,10 +463,10 @@ TEST_CASE("penumbra skeleton --json counts nodes; --check passes", "[skeleton][c
   std::string scene = (dir / "cube.obj").string();
   RunResult r = run_cli("skeleton " + shell_quote(scene) + " --json");
   REQUIRE(r.status == 0);
-  CHECK(r.out.find("\"VV\": 46") != std::string::npos);
+  CHECK(r.out.find("\"VV\": 58") != std::string::npos);
   CHECK(r.out.find("\"FvE\": 16") != std::string::npos);
-  CHECK(r.out.find("\"FF\": 4") != std::string::npos);
-  CHECK(r.out.find("\"total\": 66") != std::string::npos);
+  CHECK(r.out.find("\"FF\": 0") != std::string::npos);
+  CHECK(r.out.find("\"total\": 74") != std::string::npos);
   CHECK(r.out.find("\"bytes\"") != std::string::npos);
   CHECK(r.out.find("\"seconds\"") != std::string::npos);
   RunResult check = run_cli("skeleton " + shell_quote(scene) + " --check");

@@ -38,15 +38,17 @@ std::vector<std::string> check_nodes(const SkeletonNodes& nodes);
 /// - an arc's extremities are polygons its end nodes reach: their extremities, faces of their
 ///   generators and of the edges they meet in their planes, or polygons sharing a vertex with their
 ///   extremities (a hit moving off an edge); otherwise a node inside the arc is missing;
-/// - the catalogue: an untagged VV node (v1, v2) has, for each edge e at v1 (and likewise at v2),
-///   exactly one arc EV(v2, e) if e is a silhouette for v2 - v1 and none otherwise; an untagged VEE
-///   node (v, e1, e2) one or two on each of EV(v, e1) and EV(v, e2), and on EEE(e, e1, e2) for an
-///   edge e at v exactly one if e is a silhouette for its direction, else none; an untagged E4 node
-///   one or two on each of its four EEE swaths. (Parameterisable supports only: docs/design.md.)
-/// The last two rules hold when every contact is tangent (thin polygons apart from each other). Where
-/// a swath's line enters a solid or a touching contact at a generator or at the end of its free
-/// segment, the node there (a generator at the end of the free segment) is not built yet: with
-/// `gaps` given, findings of those two rules go there instead of into the violations.
+/// - the catalogue of an untagged node off every face plane whose free segment ends at no generator:
+///   VV(v1, v2) has, for each edge e at v1 (and likewise at v2), exactly one arc EV(v2, e) if e is a
+///   silhouette for v2 - v1, or if e is crossed and both its faces face v2 (lines then land on e),
+///   and none otherwise; VEE(v, e1, e2) one or two on each of EV(v, e1) and EV(v, e2), and on
+///   EEE(e, e1, e2) for an edge e at v the same count as VV's if v is at an end of the span, else one
+///   for a silhouette e and none otherwise; E4 one or two on each of its four EEE swaths.
+///   (Parameterisable supports, and sliding vertices with one fan and no edge of more than two
+///   faces, only: docs/design.md.)
+/// The last two rules hold when every contact is tangent or lands on an object at an end of the free
+/// segment. E4 lines landing on an edge are not built yet (the E4 loop keeps silhouette edges only):
+/// with `gaps` given, findings of those two rules go there instead of into the violations.
 std::vector<std::string> check_arcs(const SkeletonScene& scene, const SkeletonNodes& nodes, const SkeletonArcs& arcs,
                                     std::vector<std::string>* gaps = nullptr);
 

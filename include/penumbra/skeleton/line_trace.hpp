@@ -23,21 +23,27 @@ template <class N>
 struct TraceResult {
   /// A face is crossed at an interior point, or the sheet is crossed at a vertex or an edge, at a
   /// parameter of the closed generator span [span_lo, span_hi]: the generators do not see each other.
+  /// Except at an end of a span of positive length where the span's side leaves the block to the
+  /// front of every face making it (the line enters the object, or lands on a face, at a generator):
+  /// the free segment then ends at that generator.
   bool blocked = false;
   /// Ends of the maximal free segment containing the span (nullopt: it runs to infinity).
   std::optional<N> lo, hi;
   /// The polygon hit at each end, -1 for null (at infinity). Where several polygons are hit at the
   /// same point (a crossing at an edge or vertex), the smallest index.
   int extremity_lo = -1, extremity_hi = -1;
-  /// Tangent contacts strictly inside the free segment: vertices the line passes through; edges it
-  /// meets at an interior point, not lying in the plane of one of their faces (those are part of a
-  /// face-plane constraint and listed only as in_plane_edges); faces whose plane holds the line and
-  /// that the line meets inside the free segment. All sorted.
+  /// Tangent contacts strictly inside the free segment, and the contacts at its ends: vertices the
+  /// line passes through; edges it meets at an interior point, not lying in the plane of one of
+  /// their faces (those are part of a face-plane constraint and listed only as in_plane_edges);
+  /// faces whose plane holds the line and that the line meets inside the free segment. All sorted.
   std::vector<int> vertices, edges, in_plane_edges, plane_faces;
   /// Parameters of `vertices` and `edges` contacts (same order).
   std::vector<N> vertex_t, edge_t;
   /// Some vertex contact is tangent only as a limit (grazing).
   bool grazing_vertex = false;
+  /// The free segment ends at a vertex or edge contact (listed among `vertices` or `edges`, with
+  /// the end's parameter): a generator at that extremity.
+  bool lo_at_generator = false, hi_at_generator = false;
 };
 
 /// Trace the line through the scene and find the free segment containing [span_lo, span_hi].

@@ -34,6 +34,9 @@ std::string_view to_string(NodeType t);
 struct NodeExtremity {
   int polygon = -1;                 ///< polygon index hit there, -1 for null (at infinity)
   std::optional<QuadraticNumber> t; ///< parameter along the node's line, nullopt at infinity
+  /// The free segment ends at one of the node's generators (the line enters an object, or lands on
+  /// a polygon, at that vertex or edge): a generator at the extremity, t equal to its parameter.
+  bool at_generator = false;
 };
 
 struct Node {
@@ -48,7 +51,7 @@ struct Node {
   std::vector<int> edges;    ///< skeleton edge indices (met at an interior point, off their faces' planes), sorted
   std::vector<int> faces;    ///< polygons whose plane holds the line and that it meets (face-plane nodes), sorted
   std::vector<QuadraticNumber> vertex_t, edge_t; ///< parameters of the vertex and edge generators
-  NodeExtremity lo, hi;                          ///< lo.t < every generator's t < hi.t
+  NodeExtremity lo, hi;                          ///< lo.t <= every generator's t <= hi.t (equal: at_generator)
   std::vector<Degeneracy> tags;                  ///< sorted, unique
   bool is_rational() const;
 };
@@ -58,6 +61,7 @@ struct NodeCounts {
   std::array<std::uint64_t, node_type_count> by_type{};
   DegeneracyCounts by_tag;
   std::uint64_t e4_infinite_families = 0; ///< quadruples of edges with infinitely many transversals (not nodes)
+  std::uint64_t at_generator = 0;         ///< nodes whose free segment ends at a generator (on either side)
   std::uint64_t operator[](NodeType t) const { return by_type[static_cast<std::size_t>(t)]; }
   std::uint64_t total() const;
 };
