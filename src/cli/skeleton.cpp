@@ -117,8 +117,8 @@ int run_skeleton(const SkeletonOptions& o) {
               << " vertex links (load " << load << ")\n";
     if (o.check)
       std::cout << "  check    " << violations.size() << " violations; " << gaps.size()
-                << " gaps (swaths where a line enters a solid or a touching contact at a generator or at its end:"
-                   " those nodes are not built yet; --json lists them)\n";
+                << " gaps (catalogue or extremity findings where nodes are not built yet: E4 lines landing on an"
+                   " edge; --json lists them)\n";
   }
   if (o.check && !violations.empty()) {
     for (const std::string& v : violations) std::cerr << "penumbra skeleton --check: " << o.scene << ": " << v << '\n';
