@@ -189,10 +189,15 @@ public:
     }
   }
 
-  void run(std::vector<Arc>& arcs, ArcCounts& counts) {
+  /// The arcs of the catalogues of the nodes `from` names (all if empty).
+  void run(std::vector<Arc>& arcs, ArcCounts& counts, const std::vector<int>& from = {}) {
     std::set<ArcSupport> supports;
-    for (const Node& n : m_nodes)
-      for (const ArcSupport& a : SkeletonArcs::catalogue(m_s, m_plane_of, n)) supports.insert(a);
+    if (from.empty())
+      for (const Node& n : m_nodes)
+        for (const ArcSupport& a : SkeletonArcs::catalogue(m_s, m_plane_of, n)) supports.insert(a);
+    for (int i : from)
+      for (const ArcSupport& a : SkeletonArcs::catalogue(m_s, m_plane_of, m_nodes[static_cast<std::size_t>(i)]))
+        supports.insert(a);
     for (const ArcSupport& a : supports) {
       ++counts.supports[static_cast<std::size_t>(a.type)];
       if (!parameterisable(m_s, a)) {
@@ -452,8 +457,45 @@ bool SkeletonArcs::incident(const SkeletonScene& s, const std::vector<int>& plan
   return parameterisable(s, a) && satisfies(contacts_of(s, plane_of, node), a);
 }
 
-std::vector<int> SkeletonArcs::edges_met(const SkeletonScene& s, const std::vector<int>& plane_of, const Node& node) {
-  return contacts_of(s, plane_of, node).edges;
+std::vector<int> SkeletonArcs::reached_polygons(const SkeletonScene& s, const std::vector<int>& plane_of,
+                                                const Node& node) {
+  std::vector<int> near;
+  for (int y : {node.lo.polygon, node.hi.polygon})
+    if (y >= 0) {
+      near.push_back(y);
+      for (int v : s.faces()[static_cast<std::size_t>(y)].vertices)
+        for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) near.push_back(f);
+    }
+  for (int v : node.vertices)
+    for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) near.push_back(f);
+  near.insert(near.end(), node.faces.begin(), node.faces.end());
+  for (int e : contacts_of(s, plane_of, node).edges)
+    for (int f : s.edges()[static_cast<std::size_t>(e)].faces) near.push_back(f);
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  return near;
+}
+
+std::vector<Arc> SkeletonArcs::between(const SkeletonScene& scene, const SkeletonNodes& nodes, int p, int q) {
+  std::array<int, 2> want{std::min(p, q), std::max(p, q)};
+  std::vector<int> plane_of = face_planes(scene);
+  // Nodes that reach P or Q (a null end is reached from any node at infinity)
+  std::vector<int> from;
+  for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
+    const Node& n = nodes.nodes()[i];
+    std::vector<int> near = reached_polygons(scene, plane_of, n);
+    bool reach = false;
+    for (int x : want)
+      reach = reach || (x < 0 ? n.lo.polygon < 0 || n.hi.polygon < 0 : std::binary_search(near.begin(), near.end(), x));
+    if (reach) from.push_back(static_cast<int>(i));
+  }
+  std::vector<Arc> arcs;
+  ArcCounts counts;
+  if (!from.empty()) Builder(scene, nodes, plane_of).run(arcs, counts, from);
+  std::vector<Arc> out;
+  for (Arc& a : arcs)
+    if (a.extremities == want) out.push_back(std::move(a));
+  return out;
 }
 
 SkeletonArcs SkeletonArcs::build(const SkeletonScene& scene, const SkeletonNodes& nodes) {

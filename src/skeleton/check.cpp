@@ -155,8 +155,6 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
   auto node_ok = [&](int n) { return n >= 0 && static_cast<std::size_t>(n) < ns.size(); };
   std::map<std::tuple<ArcSupport, int, int>, std::size_t> seen;
   std::size_t stored_pairs = 0, stored_vertices = 0;
-  std::vector<std::vector<int>> contacts;
-  for (const Node& n : ns) contacts.push_back(SkeletonArcs::edges_met(s, plane_of, n));
   for (std::size_t a = 0; a < arcs.size(); ++a) {
     const Arc& arc = arcs[a];
     bool ends_ok = node_ok(arc.nodes[0]) && node_ok(arc.nodes[1]);
@@ -207,20 +205,7 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
       bool explained = false;
       for (int n : arc.nodes) {
         const Node& node = ns[static_cast<std::size_t>(n)];
-        std::vector<int> near;
-        for (int y : {node.lo.polygon, node.hi.polygon})
-          if (y >= 0) near.push_back(y);
-        for (int v : node.vertices)
-          for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) near.push_back(f);
-        for (int e : node.edges)
-          for (int f : s.edges()[static_cast<std::size_t>(e)].faces) near.push_back(f);
-        near.insert(near.end(), node.faces.begin(), node.faces.end());
-        for (int e : contacts[static_cast<std::size_t>(n)])
-          for (int f : s.edges()[static_cast<std::size_t>(e)].faces) near.push_back(f);
-        for (int y : {node.lo.polygon, node.hi.polygon})
-          if (y >= 0)
-            for (int v : s.faces()[static_cast<std::size_t>(y)].vertices)
-              for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) near.push_back(f);
+        std::vector<int> near = SkeletonArcs::reached_polygons(s, plane_of, node);
         explained = explained || std::find(near.begin(), near.end(), x) != near.end();
       }
       if (!explained)

@@ -211,6 +211,13 @@ const MtlResolver& scenes_mtl() {
   return r;
 }
 
+const MtlResolver& degenerate_mtl() {
+  static const MtlResolver r = [](const std::string& name) -> std::optional<std::string> {
+    return slurp(source_path("degenerate_scenes/" + name));
+  };
+  return r;
+}
+
 /// The same nodes (types, generators, extremities) in the same order.
 void require_same_nodes(const SkeletonNodes& a, const SkeletonNodes& b) {
   REQUIRE(a.nodes().size() == b.nodes().size());
@@ -660,4 +667,44 @@ TEST_CASE("random separated triangles: strict arc checker, sampled lines, invari
     auto moved = build(transform_obj_text(obj, t));
     require_same_arc_counts(arcs.counts(), arcs_of(*moved).counts());
   });
+}
+
+TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[skeleton][arcs]") {
+  std::vector<std::string> texts{two_triangles, triangle_over_square, cube_on_floor(), cornell_text()};
+  for (const char* name : {"box_in_box_resting.obj", "boxes_touching_vertex.obj", "tetra_on_floor.obj"})
+    texts.push_back(slurp(source_path(std::string("degenerate_scenes/") + name)));
+  for (std::size_t k = 0; k < (sanitized_build ? 3 : texts.size()); ++k) {
+    INFO("scene " << k);
+    const MtlResolver& mtl = k == 3 ? scenes_mtl() : k > 3 ? degenerate_mtl() : standard_mtl();
+    auto b = build(texts[k], {}, mtl);
+    SkeletonArcs global = arcs_of(*b);
+    auto key = [](const Arc& a) { return std::make_tuple(a.support, a.nodes, a.extremities); };
+    std::size_t pairs = 0, arcs = 0;
+    int polygons = static_cast<int>(b->skeleton->faces().size());
+    for (int p = 0; p < polygons; ++p)
+      for (int q = -1; q < polygons; ++q) {
+        // Every pair of the small scenes; on the larger ones the pairs of three polygons
+        if (q == p || (polygons > 8 && p > 1 && p != polygons - 1)) continue;
+        std::vector<std::tuple<ArcSupport, std::array<int, 2>, std::array<int, 2>>> want, got;
+        auto it = global.polygon_links(p).find(q);
+        if (it != global.polygon_links(p).end())
+          for (int a : it->second) want.push_back(key(global.arcs()[static_cast<std::size_t>(a)]));
+        for (const Arc& a : SkeletonArcs::between(*b->skeleton, b->nodes, p, q)) got.push_back(key(a));
+        std::sort(want.begin(), want.end());
+        std::sort(got.begin(), got.end());
+        INFO("pair " << p << ", " << q);
+        REQUIRE(got == want);
+        pairs += !want.empty();
+        if (q < 0 || q > p) arcs += want.size();
+      }
+    // Null both ways
+    std::vector<std::tuple<ArcSupport, std::array<int, 2>, std::array<int, 2>>> want, got;
+    for (int a : global.null_arcs()) want.push_back(key(global.arcs()[static_cast<std::size_t>(a)]));
+    for (const Arc& a : SkeletonArcs::between(*b->skeleton, b->nodes, -1, -1)) got.push_back(key(a));
+    std::sort(want.begin(), want.end());
+    std::sort(got.begin(), got.end());
+    REQUIRE(got == want);
+    if (k >= 2) CHECK(pairs > 0);
+    if (polygons <= 8) CHECK(arcs + global.null_arcs().size() == global.arcs().size()); // every arc in one pair
+  }
 }

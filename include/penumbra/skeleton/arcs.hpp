@@ -96,9 +96,16 @@ public:
   /// Whether node n's line lies on the support with all of the support's generators among its own.
   static bool incident(const SkeletonScene& scene, const std::vector<int>& plane_of, const Node& node,
                        const ArcSupport& s);
-  /// The edges node n's line meets: its generators, the edges at its vertices and, for a line in
-  /// a face's plane, every edge lying in that plane that it meets (sorted).
-  static std::vector<int> edges_met(const SkeletonScene& scene, const std::vector<int>& plane_of, const Node& node);
+  /// Polygons a node's line reaches: its extremities and the polygons sharing a vertex with them,
+  /// the faces of its vertices, planes and of the edges it meets (sorted). An arc's extremity is
+  /// among those of one of its end nodes (the checker's rule).
+  static std::vector<int> reached_polygons(const SkeletonScene& scene, const std::vector<int>& plane_of,
+                                           const Node& node);
+  /// Built lazily, for one pair: the arcs between polygons P and Q (-1: null), from the catalogues
+  /// of the nodes that reach P or Q only (paper sec. 2.1: the solver asks for the transfers that
+  /// matter). The same arcs as build()'s polygon_links(P) under Q, with the same end nodes, in
+  /// support order. Cost: the supports of those nodes, not of the whole scene.
+  static std::vector<Arc> between(const SkeletonScene& scene, const SkeletonNodes& nodes, int p, int q);
   /// plane_of[f]: the smallest-index face in face f's plane. O(F^2) exact tests.
   static std::vector<int> face_planes(const SkeletonScene& scene);
   const std::vector<int>& plane_of() const { return m_plane_of; }
