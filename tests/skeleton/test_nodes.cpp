@@ -20,6 +20,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 using namespace penumbra;
@@ -263,9 +264,10 @@ void require_strict(const Built& b, const SkeletonArcs& arcs) {
 }
 
 /// Lines strictly inside each pencil arc (EV, Fv, FE), between its end nodes' directions and the
-/// traced one, traced exactly without the BVH: the support's generators are tangent contacts on a
-/// free segment, and the extremities are the arc's. A node missing inside an arc shows here.
-void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
+/// traced one, traced exactly without the BVH: the support's generators are contacts on a free
+/// segment, and the extremities are the arc's. A node missing inside an arc shows here. Returns the
+/// first disagreement, described.
+std::optional<std::string> pencil_mismatch(const Built& b, const SkeletonArcs& arcs, int per_arc) {
   const SkeletonScene& s = *b.skeleton;
   for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
     const Arc& a = arcs.arcs()[i];
@@ -285,8 +287,8 @@ void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
     }
     if (turn(end[0], a.direction) < 0) end[0] = Rational(-1) * end[0];
     if (turn(a.direction, end[1]) < 0) end[1] = Rational(-1) * end[1];
-    REQUIRE(turn(end[0], a.direction) > 0);
-    REQUIRE(turn(a.direction, end[1]) > 0);
+    std::string what = "arc " + std::to_string(i) + " " + to_string(a.support);
+    if (turn(end[0], a.direction) <= 0 || turn(a.direction, end[1]) <= 0) return what + ": end nodes not on both sides";
     for (int k = 0; k < per_arc; ++k) {
       int x = 1 + k % 5, y = 1 + (3 * k) % 7;
       Vector_3 d = k % 2 == 0 ? Rational(x) * end[0] + Rational(y) * a.direction
@@ -298,16 +300,25 @@ void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
         hi = dot(cross(s.point(e.v0) - a.point, u), du) / dot(du, du);
       }
       TraceResult<Rational> r = trace_line(*b.skeleton, TraceLine<Rational>{a.point, d}, Rational(0), hi, {}, {}, false);
-      INFO("arc " << i << " " << to_string(a.support) << ", sample " << k);
-      REQUIRE(!r.blocked);
-      if (a.support.vertex >= 0)
-        REQUIRE(std::binary_search(r.vertices.begin(), r.vertices.end(), a.support.vertex));
-      if (a.support.edges[0] >= 0)
-        REQUIRE(std::binary_search(r.edges.begin(), r.edges.end(), a.support.edges[0]));
+      std::string at = what + ", sample " + std::to_string(k) + " (direction " + to_string(Point_3{0, 0, 0} + d) + "): ";
+      if (r.blocked) return at + "blocked";
+      if (a.support.vertex >= 0 && !std::binary_search(r.vertices.begin(), r.vertices.end(), a.support.vertex))
+        return at + "misses the vertex";
+      if (a.support.edges[0] >= 0 && !std::binary_search(r.edges.begin(), r.edges.end(), a.support.edges[0]))
+        return at + "misses the edge";
       std::array<int, 2> ext{std::min(r.extremity_lo, r.extremity_hi), std::max(r.extremity_lo, r.extremity_hi)};
-      REQUIRE(ext == a.extremities);
+      if (ext != a.extremities)
+        return at + "extremities " + std::to_string(ext[0]) + ", " + std::to_string(ext[1]) + " instead of " +
+               std::to_string(a.extremities[0]) + ", " + std::to_string(a.extremities[1]);
     }
   }
+  return std::nullopt;
+}
+
+void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
+  std::optional<std::string> m = pencil_mismatch(b, arcs, per_arc);
+  INFO(m.value_or(""));
+  REQUIRE(!m);
 }
 
 std::string describe(const ArcCounts& c) {
@@ -654,6 +665,35 @@ TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box"
   for (std::size_t p = 0; p < b->skeleton->faces().size(); ++p)
     for (const auto& [q, list] : arcs.polygon_links(static_cast<int>(p)))
       if (q >= 0) CHECK(arcs.polygon_links(q).at(static_cast<int>(p)) == list);
+  CHECK(gaps.empty());
+  // Lines inside every pencil arc, landing ones included, have its generators and extremities
+  sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
+}
+
+TEST_CASE("arcs of every scene file: lines sampled inside each pencil arc agree with it", "[skeleton][arcs][corpus]") {
+  // Known to disagree (a node missing inside some arcs, found by this test; issue 6 stays open on
+  // them): lines landing on the back of an outward closed box around the scene (box_in_box,
+  // box_in_box_resting), and an extremity change at a contact of the furnished room's furniture
+  // with its walls that no node marks yet.
+  const std::set<std::string> known{"box_in_box.obj", "box_in_box_resting.obj", "furnished_room.obj"};
+  std::size_t sampled = 0;
+  std::vector<std::filesystem::path> files = corpus_obj_files();
+  for (std::size_t i = 0; i < files.size(); i += sanitized_build ? 4 : 1) {
+    const std::filesystem::path& obj = files[i];
+    if (known.count(obj.filename().string())) continue;
+    MtlResolver mtl = [dir = obj.parent_path()](const std::string& name) -> std::optional<std::string> {
+      return slurp(dir / name);
+    };
+    LoadResult loaded = load_obj_text(slurp(obj), obj.string(), mtl);
+    if (!loaded.scene) continue; // scenes that must fail to load
+    auto b = build(slurp(obj), {}, mtl);
+    SkeletonArcs arcs = arcs_of(*b);
+    std::optional<std::string> m = pencil_mismatch(*b, arcs, sanitized_build ? 1 : 4);
+    INFO(obj.filename().string() << ": " << m.value_or(""));
+    CHECK(!m);
+    ++sampled;
+  }
+  CHECK(sampled >= (sanitized_build ? 8 : 40));
 }
 
 TEST_CASE("random separated triangles: strict arc checker, sampled lines, invariance", "[skeleton][arcs][prop]") {
@@ -708,3 +748,4 @@ TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[s
     if (polygons <= 8) CHECK(arcs + global.null_arcs().size() == global.arcs().size()); // every arc in one pair
   }
 }
+
