@@ -196,14 +196,22 @@ void Finder::vee() {
     if (m_s.vertices()[v].faces.empty()) continue;
     const Point_3& p = m_s.point(static_cast<int>(v));
     // Edges off v's line. A silhouette edge (its plane with v does not separate its faces) can be
-    // met anywhere on the free segment, an edge seen crossing only at an end of it (the line lands
-    // on the object there: the trace decides)
+    // met anywhere on the free segment; an edge seen crossing only at an end of it, where the line
+    // lands from the span's side, so from v's: only if v is strictly in front of all its faces
     std::vector<int> seen;
     std::vector<Vector_3> normal(ne);
     for (std::size_t e = 0; e < ne; ++e) {
       const Point_3 &a = m_s.point(edges[e].v0), &b = m_s.point(edges[e].v1);
       normal[e] = cross(a - p, b - p);
       if (normal[e].is_zero()) continue;
+      if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing) {
+        bool in_front = true;
+        for (int f : edges[e].faces) {
+          const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
+          in_front = in_front && sgn(dot(face.normal, p - face.origin)) > 0;
+        }
+        if (!in_front) continue;
+      }
       seen.push_back(static_cast<int>(e));
     }
     for (std::size_t i = 0; i < seen.size(); ++i) {
