@@ -200,7 +200,9 @@ void check_all(const Built& b) {
   REQUIRE(b.skeleton->is_valid(&why));
   REQUIRE(b.nodes.is_valid(&why));
   INFO(why.str());
-  for (const Node& n : b.nodes.nodes()) check_node(b, n);
+  // (Under ASan every third node: the brute-force check dominates there)
+  const std::size_t stride = sanitized_build ? 3 : 1;
+  for (std::size_t i = 0; i < b.nodes.nodes().size(); i += stride) check_node(b, b.nodes.nodes()[i]);
 }
 
 std::string cornell_text() { return slurp(source_path("scenes/cornell_box.obj")); }
@@ -548,7 +550,7 @@ TEST_CASE("random lattice triangles: exact incidence, free segments, invariance"
   rc::prop("nodes check independently and do not depend on the frame", [] {
     std::ostringstream obj;
     obj << "mtllib std.mtl\n";
-    for (int i = 0; i < 3; ++i) {
+    for (int i = 0; i < (sanitized_build ? 2 : 3); ++i) {
       auto tri = *rc::gen::suchThat(rc::gen::tuple(lattice_point(3), lattice_point(3), lattice_point(3)),
                                     [](const std::tuple<Point_3, Point_3, Point_3>& t) {
                                       return !collinear(std::get<0>(t), std::get<1>(t), std::get<2>(t));
@@ -573,10 +575,10 @@ TEST_CASE("random lattice triangles: exact incidence, free segments, invariance"
 
 TEST_CASE("every scene file: nodes check independently, the BVH changes nothing", "[skeleton][nodes][corpus]") {
   std::vector<std::filesystem::path> files = corpus_obj_files();
-  // Under ASan this takes many minutes: there it covers every third scene of at most 30 polygons,
-  // with the no-BVH re-run (every face tested for every candidate line) on every sixth; the
+  // Under ASan this takes many minutes: there it covers every fourth scene of at most 30 polygons,
+  // with the no-BVH re-run (every face tested for every candidate line) on every eighth; the
   // optimised builds cover all of them.
-  const std::size_t stride = sanitized_build ? 3 : 1, reference_stride = sanitized_build ? 6 : 1;
+  const std::size_t stride = sanitized_build ? 4 : 1, reference_stride = sanitized_build ? 8 : 1;
   for (std::size_t i = 0; i < files.size(); i += stride) {
     const std::filesystem::path& file = files[i];
     LoadResult loaded = load_obj_file(file);
