@@ -675,8 +675,8 @@ TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box"
 TEST_CASE("arcs of every scene file: lines sampled inside each pencil arc agree with it", "[skeleton][arcs][corpus]") {
   // Known to disagree (a node missing inside some arcs, found by this test; issue 6 stays open on
   // them): lines landing on the back of an outward closed box around the scene (box_in_box,
-  // box_in_box_resting), and an extremity change at a contact of the furnished room's furniture
-  // with its walls that no node marks yet.
+  // box_in_box_resting), and an extremity change along EV(vertex 57, edge 5) of the furnished room
+  // (chair seat to room polygon 2) that no node marks yet.
   const std::set<std::string> known{"box_in_box.obj", "box_in_box_resting.obj", "furnished_room.obj"};
   std::size_t sampled = 0;
   std::vector<std::filesystem::path> files = corpus_obj_files();
