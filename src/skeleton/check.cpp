@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -155,6 +156,7 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
   auto node_ok = [&](int n) { return n >= 0 && static_cast<std::size_t>(n) < ns.size(); };
   std::map<std::tuple<ArcSupport, int, int>, std::size_t> seen;
   std::size_t stored_pairs = 0, stored_vertices = 0;
+  std::vector<std::optional<std::vector<int>>> reached(ns.size()); // per node, computed once when asked
   for (std::size_t a = 0; a < arcs.size(); ++a) {
     const Arc& arc = arcs[a];
     bool ends_ok = node_ok(arc.nodes[0]) && node_ok(arc.nodes[1]);
@@ -204,9 +206,9 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
       if (x < 0) continue;
       bool explained = false;
       for (int n : arc.nodes) {
-        const Node& node = ns[static_cast<std::size_t>(n)];
-        std::vector<int> near = SkeletonArcs::reached_polygons(s, plane_of, node);
-        explained = explained || std::find(near.begin(), near.end(), x) != near.end();
+        std::optional<std::vector<int>>& near = reached[static_cast<std::size_t>(n)];
+        if (!near) near = SkeletonArcs::reached_polygons(s, plane_of, ns[static_cast<std::size_t>(n)]);
+        explained = explained || std::binary_search(near->begin(), near->end(), x);
       }
       if (!explained)
         gaps.push_back(describe(arcs, a) + ": extremity polygon " + std::to_string(x) + " is reached by neither end node");
@@ -247,35 +249,32 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
     std::sort(e.begin(), e.end());
     return ArcSupport{ArcType::EEE, -1, e, -1};
   };
+  // Sliding a generator at an end of the span along an edge e at it, lines towards the span
+  // (direction `to_span`) meet e: a silhouette e keeps them going (one arc); a crossing e ends
+  // their free segment there when the span side is in front of both its faces (one arc, e at the
+  // extremity); otherwise they run into the object (none). A generator inside the span slides
+  // only along silhouettes.
+  // (A vertex where several sheets meet, or an edge of more than two faces, has no rule: lines
+  // sliding from it pass between the sheets or into them, as the local order of sheets says.)
+  auto manifold = [&](int v) {
+    const SkeletonVertex& sv = s.vertices()[static_cast<std::size_t>(v)];
+    if (sv.fans.size() != 1) return false;
+    for (int e : sv.edges)
+      if (s.edges()[static_cast<std::size_t>(e)].faces.size() > 2) return false;
+    return true;
+  };
+  auto expected = [&](int e, const Vector_3& to_span, bool span_end) -> std::size_t {
+    Tangency k = edge_tangency(s, e, to_span);
+    if (k == Tangency::tangent) return 1;
+    return k == Tangency::crossing && span_end && in_front_of_edge_faces(s, e, to_span) ? 1 : 0;
+  };
+  auto ends_at = [&](int e, int v) {
+    const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(e)];
+    return edge.v0 == v || edge.v1 == v;
+  };
   for (std::size_t n = 0; n < ns.size(); ++n) {
     const Node& node = ns[n];
     if (!node.tags.empty() || !node.faces.empty() || node.lo.at_generator || node.hi.at_generator) continue;
-    // Sliding a generator at an end of the span along an edge e at it, lines towards the span
-    // (direction `to_span`) meet e: a silhouette e keeps them going (one arc); a crossing e ends
-    // their free segment there when the span side is in front of both its faces (one arc, e at the
-    // extremity); otherwise they run into the object (none). A generator inside the span slides
-    // only along silhouettes.
-    // (A vertex where several sheets meet, or an edge of more than two faces, has no rule: lines
-    // sliding from it pass between the sheets or into them, as the local order of sheets says.)
-    auto manifold = [&](int v) {
-      const SkeletonVertex& sv = s.vertices()[static_cast<std::size_t>(v)];
-      if (sv.fans.size() != 1) return false;
-      for (int e : sv.edges)
-        if (s.edges()[static_cast<std::size_t>(e)].faces.size() > 2) return false;
-      return true;
-    };
-    auto expected = [&](int e, const Vector_3& to_span, bool span_end) -> std::size_t {
-      Tangency k = edge_tangency(s, e, to_span);
-      if (k == Tangency::tangent) return 1;
-      if (k != Tangency::crossing || !span_end) return 0;
-      for (int f : s.edges()[static_cast<std::size_t>(e)].faces)
-        if (sgn(dot(s.faces()[static_cast<std::size_t>(f)].normal, to_span)) <= 0) return 0;
-      return 1;
-    };
-    auto ends_at = [&](int e, int v) {
-      const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(e)];
-      return edge.v0 == v || edge.v1 == v;
-    };
     if (node.type == NodeType::VV && node.vertices.size() == 2 && node.edges.empty()) {
       for (int k = 0; k < 2; ++k) {
         int v1 = node.vertices[static_cast<std::size_t>(k)], v2 = node.vertices[static_cast<std::size_t>(1 - k)];

@@ -204,14 +204,9 @@ void Finder::vee() {
       const Point_3 &a = m_s.point(edges[e].v0), &b = m_s.point(edges[e].v1);
       normal[e] = cross(a - p, b - p);
       if (normal[e].is_zero()) continue;
-      if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing) {
-        bool in_front = true;
-        for (int f : edges[e].faces) {
-          const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
-          in_front = in_front && sgn(dot(face.normal, p - face.origin)) > 0;
-        }
-        if (!in_front) continue;
-      }
+      if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing &&
+          !in_front_of_edge_faces(m_s, static_cast<int>(e), p - a))
+        continue;
       seen.push_back(static_cast<int>(e));
     }
     for (std::size_t i = 0; i < seen.size(); ++i) {

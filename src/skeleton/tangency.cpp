@@ -141,6 +141,11 @@ Tangency vertex_tangency(const SkeletonScene& s, int v, const QuadraticVector_3&
   return vertex_tangency_impl(s, v, d);
 }
 Tangency edge_tangency(const SkeletonScene& s, int e, const Vector_3& d) { return edge_tangency_impl(s, e, d); }
+bool in_front_of_edge_faces(const SkeletonScene& s, int e, const Vector_3& d) {
+  for (int f : s.edges()[static_cast<std::size_t>(e)].faces)
+    if (sgn(dot(s.faces()[static_cast<std::size_t>(f)].normal, d)) <= 0) return false;
+  return true;
+}
 Tangency edge_tangency(const SkeletonScene& s, int e, const QuadraticVector_3& d) {
   return edge_tangency_impl(s, e, d);
 }

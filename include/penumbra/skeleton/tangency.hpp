@@ -36,6 +36,10 @@ Tangency vertex_tangency(const SkeletonScene& scene, int v, const QuadraticVecto
 /// edge of a thin polygon is tangent whenever the line leaves the polygon's plane.
 /// Precondition: d is not parallel to e. Exact.
 Tangency edge_tangency(const SkeletonScene& scene, int e, const Vector_3& d);
+
+/// Whether direction d points strictly to the front of every face of edge e: a line crossing e
+/// lands on it from that side in front of the object (line_trace.hpp). Exact.
+bool in_front_of_edge_faces(const SkeletonScene& scene, int e, const Vector_3& d);
 Tangency edge_tangency(const SkeletonScene& scene, int e, const QuadraticVector_3& d);
 
 } // namespace penumbra
