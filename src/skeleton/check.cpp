@@ -266,7 +266,7 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
   auto expected = [&](int e, const Vector_3& to_span, bool span_end) -> std::size_t {
     Tangency k = edge_tangency(s, e, to_span);
     if (k == Tangency::tangent) return 1;
-    return k == Tangency::crossing && span_end && in_front_of_edge_faces(s, e, to_span) ? 1 : 0;
+    return k == Tangency::crossing && span_end && lands_from(s, e, false, to_span) ? 1 : 0;
   };
   auto ends_at = [&](int e, int v) {
     const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(e)];

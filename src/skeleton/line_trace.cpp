@@ -25,29 +25,20 @@ struct Event {
   int element = -1; ///< the face crossed inside, or the vertex or edge crossed
 };
 
-/// Whether the ray from a block in direction `dir` leaves strictly to the front of every face that
-/// makes the block: the face crossed inside; the faces of the vertex's closed fans; the edge's
-/// faces. Then the free segment may end at that block with the ray's side free (a generator at the
-/// extremity); behind some face the ray runs into the object (or under a one-sided polygon).
+/// Whether the ray from a block in direction `dir` runs in free space: in front of the face crossed
+/// inside, or landing at a vertex or an edge (tangency.hpp). Then the free segment may end at that
+/// block with the ray's side free (a generator at the extremity); otherwise the ray runs into the
+/// object (or under a one-sided polygon).
 template <class N, class V>
 bool leaves_to_front(const SkeletonScene& s, const Event<N>& b, const V& dir) {
   using L = Exact3<N>;
-  auto front = [&](int f) {
-    return sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(f)].normal), dir)) > 0;
-  };
   switch (b.kind) {
   case Event<N>::Kind::face:
-    return front(b.element);
+    return sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(b.element)].normal), dir)) > 0;
   case Event<N>::Kind::vertex:
-    for (const VertexFan& fan : s.vertices()[static_cast<std::size_t>(b.element)].fans)
-      if (fan.closed)
-        for (int f : fan.faces)
-          if (!front(f)) return false;
-    return true;
+    return lands_from(s, b.element, true, dir);
   case Event<N>::Kind::edge:
-    for (int f : s.edges()[static_cast<std::size_t>(b.element)].faces)
-      if (!front(f)) return false;
-    return true;
+    return lands_from(s, b.element, false, dir);
   }
   return false;
 }

@@ -197,7 +197,7 @@ void Finder::vee() {
     const Point_3& p = m_s.point(static_cast<int>(v));
     // Edges off v's line. A silhouette edge (its plane with v does not separate its faces) can be
     // met anywhere on the free segment; an edge seen crossing only at an end of it, where the line
-    // lands from the span's side, so from v's: only if v is strictly in front of all its faces
+    // lands from the span's side, so from v's (lands_from: in front of the object there)
     std::vector<int> seen;
     std::vector<Vector_3> normal(ne);
     for (std::size_t e = 0; e < ne; ++e) {
@@ -205,7 +205,7 @@ void Finder::vee() {
       normal[e] = cross(a - p, b - p);
       if (normal[e].is_zero()) continue;
       if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing &&
-          !in_front_of_edge_faces(m_s, static_cast<int>(e), p - a))
+          !lands_from(m_s, static_cast<int>(e), false, p - a))
         continue;
       seen.push_back(static_cast<int>(e));
     }

@@ -163,7 +163,34 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
   for (std::size_t f = 0; f < nf; ++f)
     for (int v : m_faces[f].vertices) m_vertices[static_cast<std::size_t>(v)].faces.push_back(static_cast<int>(f));
 
-  // Fans: faces at a vertex joined through the edges at that vertex that have exactly two faces
+  // Fans: faces at a vertex joined through the edges at that vertex that have exactly two faces.
+  // At an edge of more faces (objects touching along it, their edges merged), an object's two
+  // faces there are joined: each object's sheet stays closed, and a line through the vertex can
+  // cross it (a chair's back standing on its seat, sharing the seat's front edge)
+  auto same_object = [&](int e, int f) {
+    std::vector<int> out;
+    for (int g : m_edges[static_cast<std::size_t>(e)].faces)
+      if (scene.polygons[static_cast<std::size_t>(g)].object == scene.polygons[static_cast<std::size_t>(f)].object)
+        out.push_back(g);
+    return out;
+  };
+  auto sheet_pairs = [&](int e) {
+    const std::vector<int>& fs = m_edges[static_cast<std::size_t>(e)].faces;
+    std::vector<std::pair<int, int>> out;
+    if (fs.size() == 2) {
+      out.emplace_back(fs[0], fs[1]);
+    } else if (fs.size() > 2) {
+      for (int f : fs) {
+        std::vector<int> mine = same_object(e, f);
+        if (mine.size() == 2 && mine[0] == f) out.emplace_back(mine[0], mine[1]);
+      }
+    }
+    return out;
+  };
+  auto closes_at = [&](int e, int f) {
+    const std::vector<int>& fs = m_edges[static_cast<std::size_t>(e)].faces;
+    return fs.size() == 2 || (fs.size() > 2 && same_object(e, f).size() == 2);
+  };
   for (std::size_t v = 0; v < nv; ++v) {
     SkeletonVertex& sv = m_vertices[v];
     std::sort(sv.faces.begin(), sv.faces.end());
@@ -179,12 +206,11 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     auto local = [&](int f) {
       return static_cast<int>(std::lower_bound(sv.faces.begin(), sv.faces.end(), f) - sv.faces.begin());
     };
-    for (int e : sv.edges) {
-      const SkeletonEdge& edge = m_edges[static_cast<std::size_t>(e)];
-      if (edge.faces.size() != 2) continue;
-      int a = find_root(parent, local(edge.faces[0])), b = find_root(parent, local(edge.faces[1]));
-      if (a != b) parent[static_cast<std::size_t>(a)] = b;
-    }
+    for (int e : sv.edges)
+      for (const auto& [f, g] : sheet_pairs(e)) {
+        int a = find_root(parent, local(f)), b = find_root(parent, local(g));
+        if (a != b) parent[static_cast<std::size_t>(a)] = b;
+      }
     std::map<int, VertexFan> fans;
     for (std::size_t i = 0; i < k; ++i) fans[find_root(parent, static_cast<int>(i))].faces.push_back(sv.faces[i]);
     const Point_3& p = scene.vertices[v];
@@ -199,7 +225,7 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
           if (face.vertices[i] != static_cast<int>(v)) continue;
           int before = face.edges[(i + n - 1) % n], after = face.edges[i];
           for (int e : {before, after}) {
-            if (m_edges[static_cast<std::size_t>(e)].faces.size() != 2) fan.closed = false;
+            if (!closes_at(e, f)) fan.closed = false;
             fan_edges.push_back(e);
           }
         }

@@ -2,6 +2,8 @@
 
 #include "penumbra/skeleton/internal/exact3.hpp"
 
+#include <algorithm>
+#include <map>
 #include <stdexcept>
 
 namespace penumbra {
@@ -134,18 +136,56 @@ Tangency edge_tangency_impl(const SkeletonScene& s, int e, const V& d) {
   return grazing ? Tangency::grazing : Tangency::tangent;
 }
 
+
+template <class V>
+bool lands_from_impl(const SkeletonScene& s, int x, bool is_vertex, const V& d) {
+  using N = std::decay_t<decltype(d.x)>;
+  using L = Exact3<N>;
+  auto front = [&](int f) { return sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(f)].normal), d)) > 0; };
+  auto all_front = [&](const std::vector<int>& fs) { return std::all_of(fs.begin(), fs.end(), front); };
+  auto some_front = [&](const std::vector<int>& fs) { return std::any_of(fs.begin(), fs.end(), front); };
+  if (is_vertex) {
+    for (const VertexFan& fan : s.vertices()[static_cast<std::size_t>(x)].fans) {
+      if (!fan.closed) continue; // an open sheet never blocks
+      bool object_corner = fan.convex && std::all_of(fan.inner_side.begin(), fan.inner_side.end(), [](int k) { return k < 0; });
+      if (!(object_corner ? some_front(fan.faces) : all_front(fan.faces))) return false;
+    }
+    return true;
+  }
+  const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(x)];
+  if (edge.faces.size() <= 2) return all_front(edge.faces);
+  // Objects touching along the edge: one wedge per object with two faces there
+  std::map<int, std::vector<int>> by_object;
+  for (int f : edge.faces) by_object[s.scene().polygons[static_cast<std::size_t>(f)].object].push_back(f);
+  for (const auto& [object, fs] : by_object) {
+    if (fs.size() == 1) continue; // a thin polygon's side
+    if (fs.size() > 2) {
+      if (!all_front(fs)) return false;
+      continue;
+    }
+    // Convex (an object's edge: each face behind the other's plane) iff face 1 extends behind face 0
+    const SkeletonFace& f1 = s.faces()[static_cast<std::size_t>(fs[1])];
+    std::size_t n = f1.vertices.size(), i = 0;
+    while (f1.edges[i] != x) ++i;
+    Vector_3 side_dir = s.point(f1.vertices[(i + 1) % n]) - s.point(f1.vertices[i]);
+    Vector_3 inward1 = cross(f1.normal, side_dir);
+    int c = sgn(dot(s.faces()[static_cast<std::size_t>(fs[0])].normal, inward1));
+    if (!(c < 0 ? some_front(fs) : all_front(fs))) return false;
+  }
+  return true;
+}
 } // namespace
+
+bool lands_from(const SkeletonScene& s, int x, bool is_vertex, const Vector_3& d) { return lands_from_impl(s, x, is_vertex, d); }
+bool lands_from(const SkeletonScene& s, int x, bool is_vertex, const QuadraticVector_3& d) {
+  return lands_from_impl(s, x, is_vertex, d);
+}
 
 Tangency vertex_tangency(const SkeletonScene& s, int v, const Vector_3& d) { return vertex_tangency_impl(s, v, d); }
 Tangency vertex_tangency(const SkeletonScene& s, int v, const QuadraticVector_3& d) {
   return vertex_tangency_impl(s, v, d);
 }
 Tangency edge_tangency(const SkeletonScene& s, int e, const Vector_3& d) { return edge_tangency_impl(s, e, d); }
-bool in_front_of_edge_faces(const SkeletonScene& s, int e, const Vector_3& d) {
-  for (int f : s.edges()[static_cast<std::size_t>(e)].faces)
-    if (sgn(dot(s.faces()[static_cast<std::size_t>(f)].normal, d)) <= 0) return false;
-  return true;
-}
 Tangency edge_tangency(const SkeletonScene& s, int e, const QuadraticVector_3& d) {
   return edge_tangency_impl(s, e, d);
 }

@@ -425,6 +425,83 @@ TEST_CASE("tangency at a cube corner and along a boundary edge", "[skeleton][tan
   CHECK(edge_tangency(s, floor_edge, Vector_3{0, -1, 1}) == Tangency::tangent);
 }
 
+/// An axis-aligned box [lo, hi] facing outward, as OBJ text (negative indices).
+std::string box_obj(const std::string& name, const std::string& material, std::array<int, 3> lo, std::array<int, 3> hi) {
+  std::ostringstream o;
+  o << "o " << name << "\nusemtl " << material << "\n";
+  auto v = [&](int x, int y, int z) { o << "v " << (x ? hi[0] : lo[0]) << ' ' << (y ? hi[1] : lo[1]) << ' ' << (z ? hi[2] : lo[2]) << "\n"; };
+  // Counter-clockwise seen from outside: x-, x+, y-, y+, z-, z+
+  const int faces[6][4][3] = {{{0, 0, 0}, {0, 0, 1}, {0, 1, 1}, {0, 1, 0}}, {{1, 0, 0}, {1, 1, 0}, {1, 1, 1}, {1, 0, 1}},
+                              {{0, 0, 0}, {1, 0, 0}, {1, 0, 1}, {0, 0, 1}}, {{0, 1, 0}, {0, 1, 1}, {1, 1, 1}, {1, 1, 0}},
+                              {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
+  for (const auto& f : faces) {
+    for (const auto& c : f) v(c[0], c[1], c[2]);
+    o << "f -4 -3 -2 -1\n";
+  }
+  return o.str();
+}
+
+TEST_CASE("a chair's back on its seat, sharing the seat's front edge: each object's sheet is closed", "[skeleton][tangency]") {
+  // Seat [0,4] x [0,2] x [0,4]; back [0,4] x [2,6] x [3,4] standing on it, flush with the front
+  // z = 4. The front edge y = 2, z = 4 has four faces (two per box), so the corner (0,2,4) is a
+  // corner of both boxes: the seat's cone x >= 0, y <= 2, z <= 4 and the back's x >= 0, y >= 2,
+  // z <= 4. Lines into either cone cross there; a line coming from outside both lands there.
+  // (Found on the furnished room, whose chair is built this way: with the four-face edge left
+  // unpaired, both sheets were open and lines through the corner ran on through the back.)
+  std::string obj = "mtllib std.mtl\n" + box_obj("seat", "light", {0, 0, 0}, {4, 2, 4}) + box_obj("back", "white", {0, 2, 3}, {4, 6, 4});
+  auto b = build(obj);
+  const SkeletonScene& s = *b->skeleton;
+  int v = -1, w = -1;
+  for (std::size_t i = 0; i < s.vertices().size(); ++i) {
+    if (s.point(static_cast<int>(i)) == Point_3{0, 2, 4} && !s.vertices()[i].faces.empty()) v = static_cast<int>(i);
+    if (s.point(static_cast<int>(i)) == Point_3{4, 2, 4} && !s.vertices()[i].faces.empty()) w = static_cast<int>(i);
+  }
+  REQUIRE(v >= 0);
+  REQUIRE(w >= 0);
+  const SkeletonVertex& sv = s.vertices()[static_cast<std::size_t>(v)];
+  CHECK(sv.faces.size() == 6);
+  REQUIRE(sv.fans.size() == 2);
+  for (const VertexFan& fan : sv.fans) {
+    CHECK(fan.faces.size() == 3);
+    CHECK(fan.closed);
+    CHECK(fan.convex);
+  }
+  CHECK(vertex_tangency(s, v, Vector_3{1, 1, -1}) == Tangency::crossing);  // into the back
+  CHECK(vertex_tangency(s, v, Vector_3{1, -1, -1}) == Tangency::crossing); // into the seat
+  CHECK(vertex_tangency(s, v, Vector_3{1, 1, 1}) == Tangency::tangent);    // in front of both
+  CHECK(vertex_tangency(s, v, Vector_3{1, 0, -1}) == Tangency::grazing);   // between them, y = 2
+  // Landing: the ray towards the span must run outside both corners. From below the seat's top
+  // plane but in front of its side x = 0, a line meets the corner and enters the back
+  CHECK(lands_from(s, v, true, Vector_3{-1, -1, 1}));
+  CHECK(!lands_from(s, v, true, Vector_3{1, 1, -1}));  // the span inside the back
+  CHECK(!lands_from(s, v, true, Vector_3{1, -1, -1})); // the span inside the seat
+  // The front edge: one wedge per box
+  int e = s.edge_between(v, w);
+  REQUIRE(e >= 0);
+  CHECK(s.edges()[static_cast<std::size_t>(e)].faces.size() == 4);
+  CHECK(edge_tangency(s, e, Vector_3{0, -1, 1}) == Tangency::crossing); // the opposite ray enters the back
+  CHECK(lands_from(s, e, false, Vector_3{0, -1, 1}));
+  CHECK(lands_from(s, e, false, Vector_3{0, 1, 1}));
+  CHECK(!lands_from(s, e, false, Vector_3{0, 1, -1}));  // inside the back
+  CHECK(!lands_from(s, e, false, Vector_3{0, -1, -1})); // inside the seat
+  // Traced: from (-1, 1, 5) through the corner the free segment ends at it, a generator there
+  TraceLine<Rational> line{Point_3{-1, 1, 5}, Vector_3{1, 1, -1}};
+  TraceResult<Rational> r = trace_line(s, line, Rational(0), Rational(1), {}, {}, false);
+  CHECK(!r.blocked);
+  REQUIRE(r.hi.has_value());
+  CHECK(*r.hi == Rational(1));
+  CHECK(r.hi_at_generator);
+  CHECK(std::binary_search(r.vertices.begin(), r.vertices.end(), v));
+  // The whole scene: the checker passes and lines sampled inside every pencil arc agree with it
+  SkeletonArcs arcs = arcs_of(*b);
+  std::vector<std::string> gaps;
+  std::vector<std::string> violations = check_arcs(s, b->nodes, arcs, &gaps);
+  INFO(violations.size() << " violations; " << gaps.size() << " gaps");
+  CHECK(violations.empty());
+  CHECK(gaps.empty());
+  sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
+}
+
 TEST_CASE("node and arc counts are invariant under exact motions", "[skeleton][nodes][prop]") {
   const std::pair<const char*, std::string> scenes[] = {{"two triangles: same node and arc counts by type and tag", two_triangles},
                                                         {"triangle over a square: same counts", triangle_over_square},
@@ -675,9 +752,9 @@ TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box"
 TEST_CASE("arcs of every scene file: lines sampled inside each pencil arc agree with it", "[skeleton][arcs][corpus]") {
   // Known to disagree (a node missing inside some arcs, found by this test; issue 6 stays open on
   // them): lines landing on the back of an outward closed box around the scene (box_in_box,
-  // box_in_box_resting), and an extremity change along EV(vertex 57, edge 5) of the furnished room
-  // (chair seat to room polygon 2) that no node marks yet.
-  const std::set<std::string> known{"box_in_box.obj", "box_in_box_resting.obj", "furnished_room.obj"};
+  // box_in_box_resting). (The furnished room's chair back shares the seat's front edge; before
+  // fans were paired by object at that edge of four faces, lines ran through the chair.)
+  const std::set<std::string> known{"box_in_box.obj", "box_in_box_resting.obj"};
   std::size_t sampled = 0;
   std::vector<std::filesystem::path> files = corpus_obj_files();
   for (std::size_t i = 0; i < files.size(); i += sanitized_build ? 4 : 1) {

@@ -15,11 +15,13 @@
 
 namespace penumbra {
 
-/// Faces around a vertex connected through edges at that vertex (a disk or part of one).
+/// Faces around a vertex connected through edges at that vertex (a disk or part of one); at an
+/// edge of more than two faces only an object's own two faces there are connected.
 struct VertexFan {
   std::vector<int> faces; ///< polygon indices, sorted
-  /// Every edge at the vertex of these faces has exactly two faces: the fan is a closed sheet around
-  /// the vertex, which a line through the vertex can cross. Open fans never separate.
+  /// Every edge at the vertex of these faces has exactly two faces (at an edge of more faces, where
+  /// objects touch along it: exactly two of the fan's object): the fan is a closed sheet around the
+  /// vertex, which a line through the vertex can cross. Open fans never separate.
   bool closed = false;
   /// Closed and all faces coplanar: the sheet is a plane through the vertex.
   bool flat = false;

@@ -37,9 +37,19 @@ Tangency vertex_tangency(const SkeletonScene& scene, int v, const QuadraticVecto
 /// Precondition: d is not parallel to e. Exact.
 Tangency edge_tangency(const SkeletonScene& scene, int e, const Vector_3& d);
 
-/// Whether direction d points strictly to the front of every face of edge e: a line crossing e
-/// lands on it from that side in front of the object (line_trace.hpp). Exact.
-bool in_front_of_edge_faces(const SkeletonScene& scene, int e, const Vector_3& d);
 Tangency edge_tangency(const SkeletonScene& scene, int e, const QuadraticVector_3& d);
+
+/// Landing (line_trace.hpp): whether the ray from a crossing vertex or edge in direction d runs in
+/// the free space in front of the objects there, so that a free segment may end at that contact.
+/// Each closed sheet is asked once: a flat one needs d strictly in front of its plane; a convex
+/// object corner (the cone K behind every face) needs d strictly outside K, in front of some face;
+/// any other sheet (a room's corner seen from inside, a saddle, faces oriented inconsistently)
+/// needs d strictly in front of all its faces. An edge's faces form one sheet, or at an edge of
+/// more faces (objects touching along it) one wedge per object with two faces there; an object's
+/// single face there is the side of a thin polygon and never blocks. Precondition: the line is
+/// crossing there (where one sheet is crossed, as at a lone corner, the rules agree with "in front
+/// of every face"). Exact.
+bool lands_from(const SkeletonScene& scene, int v_or_e, bool is_vertex, const Vector_3& d);
+bool lands_from(const SkeletonScene& scene, int v_or_e, bool is_vertex, const QuadraticVector_3& d);
 
 } // namespace penumbra
