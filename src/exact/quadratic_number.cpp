@@ -167,4 +167,20 @@ std::ostream& operator<<(std::ostream& os, const QuadraticPoint_3& p) {
   return os << "(" << p.x << ", " << p.y << ", " << p.z << ")";
 }
 
+Rational rational_between(const QuadraticNumber& a, const QuadraticNumber& b) {
+  if (a.is_rational() && b.is_rational()) return Rational((a.rational_part() + b.rational_part()) / 2);
+  Rational lo(std::floor(to_real(a)) - 1), hi(std::ceil(to_real(b)) + 1);
+  while (compare(QuadraticNumber(lo), a) > 0) lo -= 1024;
+  while (compare(QuadraticNumber(hi), b) < 0) hi += 1024;
+  for (;;) {
+    Rational m = (lo + hi) / 2;
+    if (compare(QuadraticNumber(m), a) <= 0)
+      lo = m;
+    else if (compare(QuadraticNumber(m), b) >= 0)
+      hi = m;
+    else
+      return m;
+  }
+}
+
 } // namespace penumbra

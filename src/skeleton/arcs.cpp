@@ -65,23 +65,6 @@ N meet_parameter(const P& p, const V& d, const P& a, const V& u) {
   return N(dot(cross(a - p, u), du) / dot(du, du));
 }
 
-/// A rational strictly between a < b. Exact: bisection of a rational bracket.
-Rational rational_between(const QuadraticNumber& a, const QuadraticNumber& b) {
-  if (a.is_rational() && b.is_rational()) return Rational((a.rational_part() + b.rational_part()) / 2);
-  Rational lo(std::floor(to_real(a)) - 1), hi(std::ceil(to_real(b)) + 1);
-  while (compare(QuadraticNumber(lo), a) > 0) lo -= 1024;
-  while (compare(QuadraticNumber(hi), b) < 0) hi += 1024;
-  for (;;) {
-    Rational m = (lo + hi) / 2;
-    if (compare(QuadraticNumber(m), a) <= 0)
-      lo = m;
-    else if (compare(QuadraticNumber(m), b) >= 0)
-      hi = m;
-    else
-      return m;
-  }
-}
-
 /// What a node's line meets, as constraints: its vertices, the edges it meets (generators, edges at
 /// its vertices, and edges lying in its planes that it meets), the planes holding it.
 struct NodeContacts {

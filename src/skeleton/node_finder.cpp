@@ -67,6 +67,7 @@ public:
   void vv();
   void vee();
   void e4();
+  std::vector<int> enclosures() const;
   void face_nodes();
 
   std::vector<Node> nodes;
@@ -233,6 +234,34 @@ void Finder::vee() {
   }
 }
 
+std::vector<int> Finder::enclosures() const {
+  // Per face: its object if that object is closed (each of its edges has two of its faces), convex
+  // and facing inward (every vertex of the object on or in front of every face plane), else -1
+  const Scene& scene = m_s.scene();
+  std::size_t nf = m_s.faces().size();
+  std::map<int, std::vector<int>> faces_of;
+  for (std::size_t f = 0; f < nf; ++f) faces_of[scene.polygons[f].object].push_back(static_cast<int>(f));
+  std::vector<int> out(nf, -1);
+  for (const auto& [object, fs] : faces_of) {
+    bool ok = fs.size() >= 4;
+    std::set<int> vertices;
+    for (int f : fs)
+      for (int v : m_s.faces()[static_cast<std::size_t>(f)].vertices) vertices.insert(v);
+    for (std::size_t k = 0; k < fs.size() && ok; ++k) {
+      const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(fs[k])];
+      for (int e : face.edges) {
+        int mine = 0;
+        for (int g : m_s.edges()[static_cast<std::size_t>(e)].faces) mine += scene.polygons[static_cast<std::size_t>(g)].object == object;
+        ok = ok && mine == 2;
+      }
+      for (int v : vertices) ok = ok && sgn(dot(face.normal, m_s.point(v) - face.origin)) >= 0;
+    }
+    if (ok)
+      for (int f : fs) out[static_cast<std::size_t>(f)] = object;
+  }
+  return out;
+}
+
 void Finder::e4() {
   const auto& edges = m_s.edges();
   std::size_t ne = edges.size();
@@ -253,12 +282,17 @@ void Finder::e4() {
     }
   // Silhouette pruning: a line meeting edge i at an interior point and another point p is crossing
   // at i when p lies strictly inside the wedge W spanned by i's two faces (or its opposite -W): the
-  // plane through i and p separates them. A pair (i, j) with all of segment j strictly in W or in -W
-  // has no tangent transversal (bit 4). For a flat edge W is a half-space.
+  // plane through i and p separates them. Such a line can still be a node if it lands on i, which
+  // needs i at an end of the span and p on the free side, strictly in front of both of i's faces
+  // (lands_from). A pair (i, j) with all of segment j strictly in W or -W crosses at i (bit 8, on
+  // rel[i][j] only); unless all of j is also in front of both faces it has no node (bit 4, both
+  // ways). A quadruple with more than two edges crossed has none either: a free segment has two
+  // ends. For a flat edge W is a half-space.
   struct Wedge {
     bool usable = false, flat = false;
     Point_3 a;
     Vector_3 m1, m2;
+    std::array<Vector_3, 2> normal;
   };
   std::vector<Wedge> wedge(ne);
   for (std::size_t i = 0; i < ne; ++i) {
@@ -275,6 +309,7 @@ void Finder::e4() {
     Wedge& w = wedge[i];
     w.usable = true;
     w.a = m_s.point(e.v0);
+    w.normal = normal;
     int s1 = sgn(dot(normal[0], inward[1])), s2 = sgn(dot(normal[1], inward[0]));
     if (s1 == 0 || s2 == 0) {
       w.flat = true;
@@ -284,7 +319,7 @@ void Finder::e4() {
     w.m1 = Rational(s1) * normal[0];
     w.m2 = Rational(s2) * normal[1];
   }
-  auto hopeless = [&](std::size_t i, std::size_t j) {
+  auto crossing = [&](std::size_t i, std::size_t j) {
     const Wedge& w = wedge[i];
     if (!w.usable) return false;
     const Point_3 &p = m_s.point(edges[j].v0), &q = m_s.point(edges[j].v1);
@@ -296,12 +331,50 @@ void Finder::e4() {
     int q1 = sgn(dot(w.m1, q - w.a)), q2 = sgn(dot(w.m2, q - w.a));
     return (p1 > 0 && p2 > 0 && q1 > 0 && q2 > 0) || (p1 < 0 && p2 < 0 && q1 < 0 && q2 < 0);
   };
-  for (std::size_t i = 0; i < ne; ++i)
-    for (std::size_t j = i + 1; j < ne; ++j)
-      if (hopeless(i, j) || hopeless(j, i)) {
+  auto lands = [&](std::size_t i, std::size_t j) {
+    const Wedge& w = wedge[i];
+    for (const Point_3* x : {&m_s.point(edges[j].v0), &m_s.point(edges[j].v1)})
+      for (const Vector_3& n : w.normal)
+        if (sgn(dot(n, *x - w.a)) <= 0) return false;
+    return true;
+  };
+  // An enclosure (a closed convex object facing inward: a room) is left only through its faces: a
+  // segment from a point of it (inside or on it) to a point strictly outside is blocked. So edges
+  // i in one and j all strictly behind one of its face planes have no common free line (bit 4):
+  // the rooms of a row do not see each other.
+  std::vector<int> enclosure_of = enclosures();
+  std::map<int, std::vector<int>> enclosure_faces;
+  for (std::size_t f = 0; f < enclosure_of.size(); ++f)
+    if (enclosure_of[f] >= 0) enclosure_faces[enclosure_of[f]].push_back(static_cast<int>(f));
+  for (const auto& [object, fs] : enclosure_faces) {
+    std::vector<std::size_t> in, out;
+    for (std::size_t e = 0; e < ne; ++e) {
+      const Point_3 &p = m_s.point(edges[e].v0), &q = m_s.point(edges[e].v1);
+      bool inside = true, behind = false;
+      for (int f : fs) {
+        const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
+        int sp = sgn(dot(face.normal, p - face.origin)), sq = sgn(dot(face.normal, q - face.origin));
+        inside = inside && sp >= 0 && sq >= 0;
+        behind = behind || (sp < 0 && sq < 0);
+      }
+      if (inside) in.push_back(e);
+      if (behind) out.push_back(e);
+    }
+    for (std::size_t i : in)
+      for (std::size_t j : out) {
         rel[i * ne + j] |= 4;
         rel[j * ne + i] |= 4;
       }
+  }
+  for (std::size_t i = 0; i < ne; ++i)
+    for (std::size_t j = 0; j < ne; ++j) {
+      if (i == j || !crossing(i, j)) continue;
+      rel[i * ne + j] |= 8;
+      if (!lands(i, j)) {
+        rel[i * ne + j] |= 4;
+        rel[j * ne + i] |= 4;
+      }
+    }
   auto R = [&](std::size_t i, std::size_t j) { return rel[i * ne + j]; };
   for (std::size_t i = 0; i < ne; ++i)
     for (std::size_t j = i + 1; j < ne; ++j) {
@@ -311,6 +384,13 @@ void Finder::e4() {
         for (std::size_t l = k + 1; l < ne; ++l) {
           if ((R(i, l) | R(j, l) | R(k, l)) & 5) continue;
           std::array<std::size_t, 4> q{i, j, k, l};
+          int crossed = 0;
+          for (std::size_t x = 0; x < 4; ++x) {
+            bool c = false;
+            for (std::size_t y = 0; y < 4; ++y) c = c || (R(q[x], q[y]) & 8);
+            crossed += c;
+          }
+          if (crossed > 2) continue;
           // A coplanar pair: the transversal is the line through the other two's piercing points
           std::optional<std::pair<std::size_t, std::size_t>> pair;
           for (std::size_t x = 0; x < 4 && !pair; ++x)

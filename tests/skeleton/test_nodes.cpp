@@ -269,11 +269,70 @@ void require_strict(const Built& b, const SkeletonArcs& arcs) {
 /// traced one, traced exactly without the BVH: the support's generators are contacts on a free
 /// segment, and the extremities are the arc's. A node missing inside an arc shows here. Returns the
 /// first disagreement, described.
+/// Lines strictly inside an EEE arc: at rationals between the end nodes' (quadratic) parameters on
+/// the first edge and the arc's own line, the line through that point and the other two edges.
+std::optional<std::string> regulus_mismatch(const Built& b, const Arc& a, std::size_t i, int per_arc) {
+  const SkeletonScene& s = *b.skeleton;
+  std::array<Point_3, 3> p;
+  std::array<Vector_3, 3> u;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[k])];
+    p[k] = s.point(e.v0);
+    u[k] = s.point(e.v1) - p[k];
+  }
+  auto param = [&](const auto& point, const auto& d) { // where the line meets the first edge
+    auto du = cross(lift(u[0]), d);
+    return QuadraticNumber(dot(cross(point - lift(p[0]), d), du) / dot(du, du));
+  };
+  QuadraticNumber mid = param(lift(a.point), lift(a.direction));
+  std::array<QuadraticNumber, 2> end;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Node& n = b.nodes.nodes()[static_cast<std::size_t>(a.nodes[k])];
+    end[k] = param(n.point, n.direction);
+  }
+  if (compare(end[0], end[1]) > 0) std::swap(end[0], end[1]);
+  std::string what = "arc " + std::to_string(i) + " " + to_string(a.support);
+  if (!(compare(end[0], mid) < 0 && compare(mid, end[1]) < 0)) return what + ": its line is not between its end nodes";
+  for (int k = 0; k < per_arc; ++k) {
+    // Alternately below and above the arc's line, halving towards the end nodes each round
+    QuadraticNumber lo = k % 2 ? mid : end[0], hi = k % 2 ? end[1] : mid;
+    Rational t = rational_between(lo, hi);
+    for (int r = 0; r < k / 2; ++r) {
+      (k % 2 ? lo : hi) = QuadraticNumber(t);
+      t = rational_between(lo, hi);
+    }
+    Point_3 x = p[0] + t * u[0];
+    Vector_3 d = cross(cross(p[1] - x, u[1]), cross(p[2] - x, u[2]));
+    if (d.is_zero() || cross(d, u[1]).is_zero() || cross(d, u[2]).is_zero()) continue;
+    std::array<Rational, 3> ts{Rational(0), Rational(0), Rational(0)};
+    for (std::size_t e = 1; e < 3; ++e) {
+      Vector_3 du = cross(d, u[e]);
+      ts[e] = dot(cross(p[e] - x, u[e]), du) / dot(du, du);
+    }
+    TraceResult<Rational> r = trace_line(s, TraceLine<Rational>{x, d}, *std::min_element(ts.begin(), ts.end()),
+                                         *std::max_element(ts.begin(), ts.end()), {}, {}, false);
+    std::string at = what + ", sample " + std::to_string(k) + ": ";
+    if (r.blocked) return at + "blocked";
+    for (int e : a.support.edges)
+      if (!std::binary_search(r.edges.begin(), r.edges.end(), e)) return at + "misses edge " + std::to_string(e);
+    std::array<int, 2> ext{std::min(r.extremity_lo, r.extremity_hi), std::max(r.extremity_lo, r.extremity_hi)};
+    if (ext != a.extremities)
+      return at + "extremities " + std::to_string(ext[0]) + ", " + std::to_string(ext[1]) + " instead of " +
+             std::to_string(a.extremities[0]) + ", " + std::to_string(a.extremities[1]);
+  }
+  return std::nullopt;
+}
+
+/// Lines strictly inside every arc (pencils: EV, Fv, FE; reguli: EEE) have its generators as
+/// tangent contacts and its extremities: a node missing inside an arc shows here.
 std::optional<std::string> pencil_mismatch(const Built& b, const SkeletonArcs& arcs, int per_arc) {
   const SkeletonScene& s = *b.skeleton;
   for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
     const Arc& a = arcs.arcs()[i];
-    if (a.support.type == ArcType::EEE) continue;
+    if (a.support.type == ArcType::EEE) {
+      if (std::optional<std::string> m = regulus_mismatch(b, a, i, per_arc)) return m;
+      continue;
+    }
     Vector_3 nrm;
     if (a.support.type == ArcType::EV) {
       const SkeletonEdge& e = s.edges()[static_cast<std::size_t>(a.support.edges[0])];
@@ -749,7 +808,7 @@ TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box"
   sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
 }
 
-TEST_CASE("arcs of every scene file: lines sampled inside each pencil arc agree with it", "[skeleton][arcs][corpus]") {
+TEST_CASE("arcs of every scene file: lines sampled inside each arc agree with it", "[skeleton][arcs][corpus]") {
   // Known to disagree (a node missing inside some arcs, found by this test; issue 6 stays open on
   // them): lines landing on the back of an outward closed box around the scene (box_in_box,
   // box_in_box_resting). (The furnished room's chair back shares the seat's front edge; before

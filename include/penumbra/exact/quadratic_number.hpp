@@ -58,6 +58,10 @@ std::strong_ordering compare(const QuadraticNumber& x, const QuadraticNumber& y)
 /// Nearest-ish double (each part rounded once, then combined in double). Exact: no.
 Real to_real(const QuadraticNumber& x);
 
+/// A rational strictly between a < b (for a line strictly inside an interval of a regulus).
+/// Exact: bisection of a rational bracket. Precondition: a < b.
+Rational rational_between(const QuadraticNumber& a, const QuadraticNumber& b);
+
 std::ostream& operator<<(std::ostream& os, const QuadraticNumber& x);
 
 /// Vectors and points whose coordinates are QuadraticNumbers (the meeting points of E4 lines).
