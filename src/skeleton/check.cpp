@@ -263,10 +263,21 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
       if (s.edges()[static_cast<std::size_t>(e)].faces.size() > 2) return false;
     return true;
   };
-  auto expected = [&](int e, const Vector_3& to_span, bool span_end) -> std::size_t {
+  // At an object's corner or on a flat sheet the sliding line meets only e's faces near v; at a
+  // room's corner seen from outside (a convex cone K of free space, the faces facing into it), a
+  // line landing on e near v from in front of both e's faces runs into K and out through its other
+  // faces at once: none. Saddles have no rule.
+  auto expected = [&](int v, int e, const Vector_3& to_span, bool span_end) -> std::optional<std::size_t> {
     Tangency k = edge_tangency(s, e, to_span);
     if (k == Tangency::tangent) return 1;
-    return k == Tangency::crossing && span_end && lands_from(s, e, false, to_span) ? 1 : 0;
+    if (k != Tangency::crossing || !span_end || !lands_from(s, e, false, to_span)) return 0;
+    const VertexFan& fan = s.vertices()[static_cast<std::size_t>(v)].fans.front();
+    auto all = [&](int side) {
+      return std::all_of(fan.inner_side.begin(), fan.inner_side.end(), [side](int x) { return x == side; });
+    };
+    if (fan.flat || (fan.convex && all(-1))) return 1;
+    if (fan.convex && all(1)) return 0;
+    return std::nullopt;
   };
   auto ends_at = [&](int e, int v) {
     const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(e)];
@@ -285,8 +296,7 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
           ArcSupport support{ArcType::EV, v2, {e, -1, -1}, -1};
           if (cross(d, s.point(s.edges()[static_cast<std::size_t>(e)].v0) - s.point(s.edges()[static_cast<std::size_t>(e)].v1)).is_zero())
             continue;
-          std::size_t want = expected(e, d, true);
-          expect(n, support, want, want);
+          if (std::optional<std::size_t> want = expected(v1, e, d, true)) expect(n, support, *want, *want);
         }
       }
     } else if (node.type == NodeType::VEE && node.vertices.size() == 1 && node.edges.size() == 2) {
@@ -301,8 +311,7 @@ std::vector<std::string> check_arcs(const SkeletonScene& s, const SkeletonNodes&
       Vector_3 to_span = side1 > 0 ? d : Rational(-1) * d;
       for (int e : s.vertices()[static_cast<std::size_t>(v)].edges) {
         if (!manifold(v)) break;
-        std::size_t want = expected(e, to_span, span_end);
-        expect(n, sorted3(e, e1, e2), want, want);
+        if (std::optional<std::size_t> want = expected(v, e, to_span, span_end)) expect(n, sorted3(e, e1, e2), *want, *want);
       }
     } else if (node.type == NodeType::E4 && node.edges.size() == 4) {
       const std::vector<int>& e = node.edges;

@@ -485,7 +485,8 @@ TEST_CASE("tangency at a cube corner and along a boundary edge", "[skeleton][tan
 }
 
 /// An axis-aligned box [lo, hi] facing outward, as OBJ text (negative indices).
-std::string box_obj(const std::string& name, const std::string& material, std::array<int, 3> lo, std::array<int, 3> hi) {
+std::string box_obj(const std::string& name, const std::string& material, std::array<int, 3> lo, std::array<int, 3> hi,
+                    bool inward = false) {
   std::ostringstream o;
   o << "o " << name << "\nusemtl " << material << "\n";
   auto v = [&](int x, int y, int z) { o << "v " << (x ? hi[0] : lo[0]) << ' ' << (y ? hi[1] : lo[1]) << ' ' << (z ? hi[2] : lo[2]) << "\n"; };
@@ -495,7 +496,7 @@ std::string box_obj(const std::string& name, const std::string& material, std::a
                               {{0, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
   for (const auto& f : faces) {
     for (const auto& c : f) v(c[0], c[1], c[2]);
-    o << "f -4 -3 -2 -1\n";
+    o << (inward ? "f -1 -2 -3 -4\n" : "f -4 -3 -2 -1\n");
   }
   return o.str();
 }
@@ -558,6 +559,44 @@ TEST_CASE("a chair's back on its seat, sharing the seat's front edge: each objec
   INFO(violations.size() << " violations; " << gaps.size() << " gaps");
   CHECK(violations.empty());
   CHECK(gaps.empty());
+  sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
+}
+
+TEST_CASE("two closed rooms side by side: lines between them, outside both, are complete", "[skeleton][arcs]") {
+  // Rooms [0,2]^3 and [3,5] x [0,2] x [0,2] facing inward. Lines through a corner of each, in the
+  // gap between them, touch both from outside. Sliding one end along a room edge at its corner that
+  // such a line crosses into the room: the line lands on the edge from in front of both its faces,
+  // but runs into the room and out through its third face at once, so that swath has no arc (the
+  // catalogue rule at a room's corner). Both rooms see nothing of each other.
+  std::string obj = "mtllib std.mtl\n" + box_obj("a", "light", {0, 0, 0}, {2, 2, 2}, true) +
+                    box_obj("b", "white", {3, 0, 0}, {5, 2, 2}, true);
+  auto b = build(obj);
+  const SkeletonScene& s = *b->skeleton;
+  for (std::size_t f = 0; f < 6; ++f) // inward: the other corners in front of every face
+    CHECK(sgn(dot(s.faces()[f].normal, Point_3{1, 1, 1} - s.faces()[f].origin)) > 0);
+  SkeletonArcs arcs = arcs_of(*b);
+  std::vector<std::string> gaps;
+  std::vector<std::string> violations = check_arcs(s, b->nodes, arcs, &gaps);
+  std::ostringstream all;
+  for (const std::string& x : violations) all << x << '\n';
+  for (const std::string& x : gaps) all << "gap: " << x << '\n';
+  INFO(all.str());
+  CHECK(violations.empty());
+  CHECK(gaps.empty());
+  // No arc links a polygon of one room with one of the other
+  for (int p = 0; p < 6; ++p)
+    for (const auto& [q, list] : arcs.polygon_links(p)) CHECK(q < 6);
+  // Lines from a's corner (2, 0, 2) to b's corner (3, 2, 0) run outside both: a node, free to infinity
+  bool found = false;
+  for (const Node& n : b->nodes.nodes()) {
+    if (n.type != NodeType::VV || n.vertices.size() != 2) continue;
+    if (s.point(n.vertices[0]) == Point_3{2, 0, 2} && s.point(n.vertices[1]) == Point_3{3, 2, 0}) {
+      found = true;
+      CHECK(n.lo.polygon == -1);
+      CHECK(n.hi.polygon == -1);
+    }
+  }
+  CHECK(found);
   sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
 }
 
