@@ -3,7 +3,8 @@
 // FILE) replicated side by side, one unit apart (paper sec. 2.1: "a room replicated 2, 4 and 8 times", memory growth roughly linear). For
 // each size: the nodes (time by phase, heap bytes) and every vertex's links (time, heap bytes),
 // and the consistency checker's violations; then the links again with the predicates in double
-// (`--predicates inexact`): time, violations, and regions that differ from the exact ones. Memory is the growth of the heap while the structure
+// (`--predicates inexact`): time, violations, and regions that differ from the exact ones; and the
+// nodes and arcs with their line traces in double: time, heap, violations, nodes unlike the exact ones. Memory is the growth of the heap while the structure
 // is built and held (the bench allocates nothing else meanwhile), as `bench mesh` measures it.
 #include "bench.hpp"
 #include "commands.hpp"
@@ -17,7 +18,9 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <map>
 #include <optional>
+#include <tuple>
 #include <stdexcept>
 #include <iostream>
 #include <sstream>
@@ -38,7 +41,30 @@ struct Row {
   std::array<std::uint64_t, arc_type_count> arc_types{};
   double arc_seconds = 0;
   long node_bytes = 0, link_bytes = 0, arc_bytes = 0;
+  /// The nodes and arcs with their line traces in double: counts, time, heap, the exact checker's
+  /// violations (nodes re-traced exactly, arcs, failed traces) and gaps, and nodes unlike the exact
+  /// ones (missing from or extra to the exact set, by type and generators)
+  std::size_t inexact_nodes = 0, inexact_arcs = 0, inexact_skeleton_violations = 0, inexact_gaps = 0;
+  std::size_t nodes_missing = 0, nodes_extra = 0;
+  double inexact_node_seconds = 0, inexact_arc_seconds = 0;
+  long inexact_node_bytes = 0, inexact_arc_bytes = 0;
 };
+
+/// Nodes of `a` with no node of the same type and generators in `b` (multiset difference).
+std::size_t nodes_not_in(const SkeletonNodes& a, const SkeletonNodes& b) {
+  using Key = std::tuple<NodeType, std::vector<int>, std::vector<int>, std::vector<int>>;
+  std::map<Key, int> have;
+  for (const Node& n : b.nodes()) ++have[Key{n.type, n.vertices, n.edges, n.faces}];
+  std::size_t out = 0;
+  for (const Node& n : a.nodes()) {
+    int& k = have[Key{n.type, n.vertices, n.edges, n.faces}];
+    if (k > 0)
+      --k;
+    else
+      ++out;
+  }
+  return out;
+}
 
 std::vector<int> parse_copies(const std::string& text) {
   std::vector<int> out;
@@ -121,6 +147,32 @@ int bench_skeleton(const BenchOptions& o) {
     }
     r.violations += check_nodes(nodes).size();
 
+    // The nodes and arcs with their traces in double
+    {
+      NodeFinderOptions fo;
+      fo.predicates = Predicates::inexact;
+      std::size_t h0 = heap_in_use();
+      auto i0 = Clock::now();
+      SkeletonNodes inodes = SkeletonNodes::find(sk, fo);
+      auto i1 = Clock::now();
+      r.inexact_node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h0);
+      std::size_t h1 = heap_in_use();
+      SkeletonArcs iarcs = SkeletonArcs::build(sk, inodes, Predicates::inexact);
+      auto i2 = Clock::now();
+      r.inexact_arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h1);
+      r.inexact_node_seconds = std::chrono::duration<double>(i1 - i0).count();
+      r.inexact_arc_seconds = std::chrono::duration<double>(i2 - i1).count();
+      r.inexact_nodes = inodes.counts().total();
+      r.inexact_arcs = iarcs.counts().total();
+      std::vector<std::string> igaps;
+      r.inexact_skeleton_violations = check_nodes(inodes).size() + check_nodes_exact(sk, inodes).size() +
+                                      check_arcs(sk, inodes, iarcs, &igaps).size() + inodes.counts().inexact_failures +
+                                      iarcs.counts().inexact_failures;
+      r.inexact_gaps = igaps.size();
+      r.nodes_missing = nodes_not_in(nodes, inodes);
+      r.nodes_extra = nodes_not_in(inodes, nodes);
+    }
+
     // The same links with the predicates in double
     PointViewer inexact(sk, Predicates::inexact);
     auto t4 = Clock::now();
@@ -161,7 +213,8 @@ int bench_skeleton(const BenchOptions& o) {
   std::ostringstream csv;
   csv << "copies,polygons,vertices,edges,nodes,node_seconds,vv_seconds,face_seconds,vee_seconds,e4_seconds,node_bytes,"
          "global_arcs,arcs_ev,arcs_eee,arcs_fv,arcs_fe,arc_seconds,arc_bytes,gaps,ev_arcs,vertex_polygon_links,link_seconds,link_bytes,violations,inexact_link_seconds,inexact_violations,"
-         "inexact_differing_regions\n";
+         "inexact_differing_regions,inexact_nodes,nodes_missing,nodes_extra,inexact_node_seconds,inexact_node_bytes,"
+         "inexact_arcs,inexact_arc_seconds,inexact_arc_bytes,inexact_skeleton_violations,inexact_gaps\n";
   for (const Row& r : rows)
     csv << r.copies << ',' << r.polygons << ',' << r.vertices << ',' << r.edges << ',' << r.nodes << ','
         << r.node_seconds << ',' << r.node_phase[0] << ',' << r.node_phase[1] << ',' << r.node_phase[2] << ','
@@ -169,7 +222,10 @@ int bench_skeleton(const BenchOptions& o) {
         << r.arc_types[1] << ',' << r.arc_types[2] << ',' << r.arc_types[3] << ',' << r.arc_seconds << ','
         << r.arc_bytes << ',' << r.gaps << ',' << r.arcs << ',' << r.links << ',' << r.link_seconds << ','
         << r.link_bytes << ',' << r.violations << ',' << r.inexact_link_seconds << ',' << r.inexact_violations << ','
-        << r.inexact_differing << '\n';
+        << r.inexact_differing << ',' << r.inexact_nodes << ',' << r.nodes_missing << ',' << r.nodes_extra << ','
+        << r.inexact_node_seconds << ',' << r.inexact_node_bytes << ',' << r.inexact_arcs << ','
+        << r.inexact_arc_seconds << ',' << r.inexact_arc_bytes << ',' << r.inexact_skeleton_violations << ','
+        << r.inexact_gaps << '\n';
   write_text_file(o.out + "/bench_skeleton.csv", csv.str());
   LogLogPlot plot;
   plot.title = "Visibility Skeleton of replicated furnished rooms: memory";
@@ -208,7 +264,17 @@ int bench_skeleton(const BenchOptions& o) {
                    {"violations", r.violations},
                    {"inexact", {{"link_seconds", r.inexact_link_seconds},
                                 {"violations", r.inexact_violations},
-                                {"differing_regions", r.inexact_differing}}}});
+                                {"differing_regions", r.inexact_differing},
+                                {"nodes", r.inexact_nodes},
+                                {"nodes_missing", r.nodes_missing},
+                                {"nodes_extra", r.nodes_extra},
+                                {"node_seconds", r.inexact_node_seconds},
+                                {"node_bytes", r.inexact_node_bytes},
+                                {"arcs", r.inexact_arcs},
+                                {"arc_seconds", r.inexact_arc_seconds},
+                                {"arc_bytes", r.inexact_arc_bytes},
+                                {"skeleton_violations", r.inexact_skeleton_violations},
+                                {"gaps", r.inexact_gaps}}}});
     std::cout << j.dump(2) << '\n';
     return 0;
   }
@@ -228,6 +294,17 @@ int bench_skeleton(const BenchOptions& o) {
               << r.links << " | " << r.link_seconds << " | " << r.link_bytes << " | " << r.violations << " | "
               << r.inexact_link_seconds << " | " << r.link_seconds / r.inexact_link_seconds << " | "
               << r.inexact_violations << " | " << r.inexact_differing << " |\n";
+  std::cout << "\nNodes and arcs with their line traces in double (`--predicates inexact`; violations: the exact "
+               "checker on them)\n\n"
+            << "| rooms | nodes | inexact nodes | missing | extra | node s | inexact node s | exact / inexact | inexact "
+               "node bytes | inexact arcs | inexact arc s | inexact violations | inexact gaps |\n"
+            << "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  for (const Row& r : rows)
+    std::cout << "| " << r.copies << " | " << r.nodes << " | " << r.inexact_nodes << " | " << r.nodes_missing << " | "
+              << r.nodes_extra << " | " << r.node_seconds << " | " << r.inexact_node_seconds << " | "
+              << r.node_seconds / r.inexact_node_seconds << " | " << r.inexact_node_bytes << " | " << r.inexact_arcs
+              << " | " << r.inexact_arc_seconds << " | " << r.inexact_skeleton_violations << " | " << r.inexact_gaps
+              << " |\n";
   std::cout << "\nwrote " << o.out << "/bench_skeleton.csv and " << o.out << "/bench_skeleton_memory.svg\n";
   return 0;
 }

@@ -32,9 +32,11 @@ int run_skeleton(const SkeletonOptions& o) {
   Adjacency adjacency = Adjacency::build(scene);
   auto t1 = std::chrono::steady_clock::now();
   SkeletonScene sk(scene, adjacency);
-  SkeletonNodes nodes = SkeletonNodes::find(sk);
+  NodeFinderOptions finder;
+  finder.predicates = predicates;
+  SkeletonNodes nodes = SkeletonNodes::find(sk, finder);
   auto t2a = std::chrono::steady_clock::now();
-  SkeletonArcs arcs = SkeletonArcs::build(sk, nodes);
+  SkeletonArcs arcs = SkeletonArcs::build(sk, nodes, predicates);
   auto t2 = std::chrono::steady_clock::now();
   PointViewer viewer(sk, predicates);
   VertexLinkCheck links = check_vertex_links(viewer);
@@ -42,6 +44,12 @@ int run_skeleton(const SkeletonOptions& o) {
   std::vector<std::string> violations = check_nodes(nodes);
   std::vector<std::string> gaps;
   if (o.check) {
+    for (std::uint64_t k = 0; k < nodes.counts().inexact_failures; ++k)
+      violations.push_back("a candidate line's trace in double failed (contradictory signs)");
+    for (std::uint64_t k = 0; k < arcs.counts().inexact_failures; ++k)
+      violations.push_back("an arc interval's line failed to trace in double (contradictory signs)");
+    std::vector<std::string> exact = check_nodes_exact(sk, nodes);
+    violations.insert(violations.end(), exact.begin(), exact.end());
     std::vector<std::string> a = check_arcs(sk, nodes, arcs, &gaps);
     violations.insert(violations.end(), a.begin(), a.end());
   }
@@ -117,8 +125,7 @@ int run_skeleton(const SkeletonOptions& o) {
               << " vertex links (load " << load << ")\n";
     if (o.check)
       std::cout << "  check    " << violations.size() << " violations; " << gaps.size()
-                << " gaps (catalogue or extremity findings where nodes are not built yet: E4 lines landing on an"
-                   " edge; --json lists them)\n";
+                << " gaps (catalogue findings where the node finder may be incomplete; --json lists them)\n";
   }
   if (o.check && !violations.empty()) {
     for (const std::string& v : violations) std::cerr << "penumbra skeleton --check: " << o.scene << ": " << v << '\n';
@@ -135,7 +142,7 @@ void register_skeleton(CLI::App& app, Outcome& outcome) {
   cmd->add_option("SCENE", options.scene, "OBJ scene file")->required();
   cmd->add_flag("--json", options.json, "Machine-readable output");
   cmd->add_option("--predicates", options.predicates,
-                  "exact, or inexact: the vertex links' predicates in double, to measure what exactness buys")
+                  "exact, or inexact: the line traces of the nodes and arcs and the vertex links' predicates in double, to measure what exactness buys")
       ->capture_default_str();
   cmd->add_flag("--check", options.check, "Run the consistency checker (exit 3 on a violation)");
   cmd->callback([&outcome] { outcome.code = run_skeleton(options); });

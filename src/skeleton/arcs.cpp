@@ -161,8 +161,9 @@ struct MidLine {
 
 class Builder {
 public:
-  Builder(const SkeletonScene& s, const SkeletonNodes& nodes, std::vector<int> plane_of)
-      : m_s(s), m_nodes(nodes.nodes()), m_plane_of(std::move(plane_of)) {
+  Builder(const SkeletonScene& s, const SkeletonNodes& nodes, std::vector<int> plane_of,
+          Predicates predicates = Predicates::exact)
+      : m_s(s), m_nodes(nodes.nodes()), m_plane_of(std::move(plane_of)), m_predicates(predicates) {
     for (const Node& n : m_nodes) m_contacts.push_back(contacts_of(m_s, m_plane_of, n));
     m_by_vertex.resize(m_s.vertices().size());
     m_by_edge.resize(m_s.edges().size());
@@ -315,8 +316,25 @@ private:
              ArcCounts& counts) {
     ++counts.lines_traced;
     auto [r0, r1] = internal::trace_refs(m_s, line.p, line.d);
+    if (m_predicates == Predicates::inexact) {
+      TraceLine<double> dl{internal::to_double3(line.p), internal::to_double3(line.d)};
+      try {
+        TraceResult<double> r = trace_line(m_s, dl, to_real(line.lo), to_real(line.hi), r0, r1, true);
+        if (!r.blocked) make_arc(a, line, ends, r, arcs, counts);
+      } catch (const std::logic_error&) {
+        ++counts.inexact_failures; // signs in double contradicted each other
+      }
+      return;
+    }
     TraceResult<Rational> r = trace_line(m_s, TraceLine<Rational>{line.p, line.d}, line.lo, line.hi, r0, r1, true);
-    if (r.blocked) return;
+    if (!r.blocked) make_arc(a, line, ends, r, arcs, counts);
+  }
+
+  /// The arc of a traced line (exact line, trace in M: exact or double), if the support's
+  /// generators are contacts on its free segment.
+  template <class M>
+  void make_arc(const ArcSupport& a, const MidLine& line, std::array<int, 2> ends, const TraceResult<M>& r,
+                std::vector<Arc>& arcs, ArcCounts& counts) {
     std::set<int> planes;
     for (int f : r.plane_faces) planes.insert(m_plane_of[static_cast<std::size_t>(f)]);
     std::vector<int> vertices = r.vertices, edges = r.edges;
@@ -364,6 +382,7 @@ private:
   std::vector<int> m_plane_of;
   std::vector<NodeContacts> m_contacts;
   std::vector<std::vector<int>> m_by_vertex, m_by_edge;
+  Predicates m_predicates;
 };
 
 } // namespace
@@ -481,11 +500,11 @@ std::vector<Arc> SkeletonArcs::between(const SkeletonScene& scene, const Skeleto
   return out;
 }
 
-SkeletonArcs SkeletonArcs::build(const SkeletonScene& scene, const SkeletonNodes& nodes) {
+SkeletonArcs SkeletonArcs::build(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates) {
   auto t0 = std::chrono::steady_clock::now();
   SkeletonArcs out;
   out.m_plane_of = face_planes(scene);
-  Builder(scene, nodes, out.m_plane_of).run(out.m_arcs, out.m_counts);
+  Builder(scene, nodes, out.m_plane_of, predicates).run(out.m_arcs, out.m_counts);
   out.m_node_arcs.resize(nodes.nodes().size());
   out.m_polygon_links.resize(scene.faces().size());
   out.m_vertex_links.resize(scene.vertices().size());

@@ -1,5 +1,6 @@
 #include "penumbra/skeleton/check.hpp"
 
+#include "penumbra/skeleton/line_trace.hpp"
 #include "penumbra/skeleton/tangency.hpp"
 
 #include <algorithm>
@@ -135,6 +136,78 @@ std::vector<std::string> check_nodes(const SkeletonNodes& nodes) {
   for (std::string line; std::getline(lines, line);)
     if (!line.empty()) out.push_back(line);
   if (out.empty()) out.push_back("the nodes are not valid");
+  return out;
+}
+
+std::vector<std::string> check_nodes_exact(const SkeletonScene& s, const SkeletonNodes& nodes) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
+    const Node& n = nodes.nodes()[i];
+    std::string what = "node " + std::to_string(i) + " (" + std::string(to_string(n.type)) + ")";
+    const QuadraticPoint_3& p = n.point;
+    const QuadraticVector_3& d = n.direction;
+    QuadraticNumber dd = dot(d, d);
+    std::vector<QuadraticNumber> ts;
+    bool on = true;
+    for (int v : n.vertices) {
+      QuadraticVector_3 w = lift(s.point(v)) - p;
+      if (!cross(w, d).is_zero()) {
+        out.push_back(what + ": vertex " + std::to_string(v) + " is not on its line");
+        on = false;
+        continue;
+      }
+      ts.push_back(dot(w, d) / dd);
+    }
+    for (int e : n.edges) {
+      const SkeletonEdge& edge = s.edges()[static_cast<std::size_t>(e)];
+      QuadraticPoint_3 a = lift(s.point(edge.v0));
+      QuadraticVector_3 u = lift(s.point(edge.v1) - s.point(edge.v0)), du = cross(d, u);
+      if (du.is_zero() || sign_of(dot(a - p, du)) != Sign::zero) {
+        out.push_back(what + ": edge " + std::to_string(e) + " does not meet its line at one point");
+        on = false;
+        continue;
+      }
+      ts.push_back(dot(cross(a - p, u), du) / dot(du, du));
+    }
+    if (!on) continue;
+    TraceLine<QuadraticNumber> line{p, d};
+    if (ts.empty())
+      for (int f : n.faces)
+        if (auto ext = in_plane_extent(s, f, line)) {
+          ts.push_back(ext->first);
+          ts.push_back(ext->second);
+        }
+    if (ts.empty()) {
+      out.push_back(what + ": no generator to trace from");
+      continue;
+    }
+    // The span: the generators strictly inside the free segment (those at an end, where it lands
+    // or meets a contact, are found again as its ends), or all of them if none is
+    auto inner = [&](const QuadraticNumber& t) {
+      return (!n.lo.t || compare(t, *n.lo.t) > 0) && (!n.hi.t || compare(t, *n.hi.t) < 0);
+    };
+    std::vector<QuadraticNumber> inside;
+    for (const QuadraticNumber& t : ts)
+      if (inner(t)) inside.push_back(t);
+    if (!inside.empty()) ts = inside;
+    QuadraticNumber lo = ts[0], hi = ts[0];
+    for (const QuadraticNumber& t : ts) {
+      if (compare(t, lo) < 0) lo = t;
+      if (compare(t, hi) > 0) hi = t;
+    }
+    if (n.vertices.empty() && n.edges.empty()) lo = hi = (lo + hi) / QuadraticNumber(2);
+    TraceResult<QuadraticNumber> r = trace_line(s, line, lo, hi, {}, {}, false);
+    if (r.blocked) {
+      out.push_back(what + ": its line is blocked between its generators");
+      continue;
+    }
+    if (r.vertices != n.vertices || r.edges != n.edges || r.plane_faces != n.faces)
+      out.push_back(what + ": traced exactly, its line has other generators or face planes");
+    else if (r.extremity_lo != n.lo.polygon || r.extremity_hi != n.hi.polygon)
+      out.push_back(what + ": traced exactly, its line ends on polygons " + std::to_string(r.extremity_lo) + " and " +
+                    std::to_string(r.extremity_hi) + ", not " + std::to_string(n.lo.polygon) + " and " +
+                    std::to_string(n.hi.polygon));
+  }
   return out;
 }
 

@@ -31,10 +31,9 @@ struct Event {
 /// object (or under a one-sided polygon).
 template <class N, class V>
 bool leaves_to_front(const SkeletonScene& s, const Event<N>& b, const V& dir) {
-  using L = Exact3<N>;
   switch (b.kind) {
   case Event<N>::Kind::face:
-    return sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(b.element)].normal), dir)) > 0;
+    return sign_int(dot(internal::face_normal<N>(s, b.element), dir)) > 0;
   case Event<N>::Kind::vertex:
     return lands_from(s, b.element, true, dir);
   case Event<N>::Kind::edge:
@@ -50,14 +49,14 @@ std::optional<std::pair<N, N>> collect_in_plane(const SkeletonScene& s, int f, c
                                                 std::map<int, N>& vertices, std::map<int, N>& sides) {
   using L = Exact3<N>;
   const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
-  auto nrm = L::lift_vector(face.normal);
+  decltype(auto) nrm = internal::face_normal<N>(s, f);
   N dd_len = dot(line.d, line.d);
   auto param_of = [&](const typename L::Point& x) { return N(dot(x - line.p, line.d) / dd_len); };
   std::size_t n = face.vertices.size();
   std::vector<N> ts;
   std::vector<int> side(n);
   for (std::size_t i = 0; i < n; ++i) {
-    typename L::Point q = L::lift_point(s.point(face.vertices[i]));
+    typename L::Point q = internal::scene_point<N>(s, face.vertices[i]);
     side[i] = sign_int(dot(cross(line.d, q - line.p), nrm));
     if (side[i] == 0) {
       N t = param_of(q);
@@ -68,8 +67,8 @@ std::optional<std::pair<N, N>> collect_in_plane(const SkeletonScene& s, int f, c
   for (std::size_t i = 0; i < n; ++i) {
     int a = side[i], b = side[(i + 1) % n];
     if (a * b >= 0) continue;
-    typename L::Point qa = L::lift_point(s.point(face.vertices[i])),
-                      qb = L::lift_point(s.point(face.vertices[(i + 1) % n]));
+    typename L::Point qa = internal::scene_point<N>(s, face.vertices[i]),
+                      qb = internal::scene_point<N>(s, face.vertices[(i + 1) % n]);
     N sa = dot(cross(line.d, qa - line.p), nrm), sb = dot(cross(line.d, qb - line.p), nrm);
     typename L::Point x = qa + N(sa / N(sa - sb)) * (qb - qa);
     N t = param_of(x);
@@ -112,8 +111,8 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
 
   for (int f : faces) {
     const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
-    V nrm = L::lift_vector(face.normal);
-    N s0 = dot(nrm, line.p - L::lift_point(face.origin)), s1 = dot(nrm, line.d);
+    decltype(auto) nrm = internal::face_normal<N>(s, f);
+    N s0 = dot(nrm, line.p - internal::face_origin<N>(s, f)), s1 = dot(nrm, line.d);
     if (sign_int(s1) != 0) {
       // The line crosses the plane at one point: locate it in the face
       N t = N(-s0 / s1);
@@ -237,6 +236,9 @@ template std::optional<std::pair<Rational, Rational>> in_plane_extent(const Skel
 template std::optional<std::pair<QuadraticNumber, QuadraticNumber>> in_plane_extent(const SkeletonScene&, int,
                                                                                     const TraceLine<QuadraticNumber>&);
 
+template std::optional<std::pair<double, double>> in_plane_extent(const SkeletonScene&, int, const TraceLine<double>&);
+template TraceResult<double> trace_line(const SkeletonScene&, const TraceLine<double>&, const double&, const double&,
+                                        const std::array<double, 3>&, const std::array<double, 3>&, bool);
 template TraceResult<Rational> trace_line(const SkeletonScene&, const TraceLine<Rational>&, const Rational&,
                                           const Rational&, const std::array<double, 3>&, const std::array<double, 3>&,
                                           bool);

@@ -28,6 +28,7 @@ QuadraticPoint_3 to_q(const Point_3& p) { return lift(p); }
 const QuadraticPoint_3& to_q(const QuadraticPoint_3& p) { return p; }
 QuadraticVector_3 to_q(const Vector_3& v) { return lift(v); }
 const QuadraticVector_3& to_q(const QuadraticVector_3& v) { return v; }
+QuadraticNumber to_q(double x) { return QuadraticNumber(Rational(x)); } // exact: the double found (inexact mode)
 
 bool same_plane(const SkeletonFace& a, const SkeletonFace& b) {
   return cross(a.normal, b.normal).is_zero() && sgn(dot(a.normal, b.origin - a.origin)) == 0;
@@ -72,6 +73,7 @@ public:
 
   std::vector<Node> nodes;
   std::uint64_t infinite_families = 0;
+  std::uint64_t inexact_failures = 0;
 
 private:
   void consider_rational(const Point_3& p, const Vector_3& d, std::vector<Rational> ts) {
@@ -84,6 +86,9 @@ private:
   template <class N>
   void consider(const TraceLine<N>& line, const N& lo, const N& hi, const std::array<double, 3>& r0,
                 const std::array<double, 3>& r1, bool refs_accurate = true);
+  /// The node of a traced line (exact line, trace in M: exact or double), if it is one.
+  template <class N, class M>
+  void make_node(const TraceLine<N>& line, const TraceResult<M>& r);
 
   void coplanar_quadruple(const std::array<std::size_t, 4>& q, std::size_t x, std::size_t y,
                           const std::vector<PluckerLine>& lines);
@@ -96,8 +101,23 @@ private:
 template <class N>
 void Finder::consider(const TraceLine<N>& line, const N& lo, const N& hi, const std::array<double, 3>& r0,
                       const std::array<double, 3>& r1, bool refs_accurate) {
-  TraceResult<N> r = trace_line(m_s, line, lo, hi, r0, r1, m_opt.use_bvh && refs_accurate);
-  if (r.blocked) return;
+  bool bvh = m_opt.use_bvh && refs_accurate;
+  if (m_opt.predicates == Predicates::inexact) {
+    TraceLine<double> dl{internal::to_double3(line.p), internal::to_double3(line.d)};
+    try {
+      TraceResult<double> r = trace_line(m_s, dl, to_real(lo), to_real(hi), r0, r1, bvh);
+      if (!r.blocked) make_node(line, r);
+    } catch (const std::logic_error&) {
+      ++inexact_failures; // signs in double contradicted each other (a line parallel to the edge it meets)
+    }
+    return;
+  }
+  TraceResult<N> r = trace_line(m_s, line, lo, hi, r0, r1, bvh);
+  if (!r.blocked) make_node(line, r);
+}
+
+template <class N, class M>
+void Finder::make_node(const TraceLine<N>& line, const TraceResult<M>& r) {
 
   // Classify by the contacts on the free segment (fewest visual events: vertices first, then face planes)
   std::vector<int> planes;
@@ -136,8 +156,8 @@ void Finder::consider(const TraceLine<N>& line, const N& lo, const N& hi, const 
   n.vertices = r.vertices;
   n.edges = r.edges;
   n.faces = r.plane_faces;
-  for (const N& t : r.vertex_t) n.vertex_t.push_back(to_q(t));
-  for (const N& t : r.edge_t) n.edge_t.push_back(to_q(t));
+  for (const M& t : r.vertex_t) n.vertex_t.push_back(to_q(t));
+  for (const M& t : r.edge_t) n.edge_t.push_back(to_q(t));
   n.lo.polygon = r.extremity_lo;
   n.hi.polygon = r.extremity_hi;
   if (r.lo) n.lo.t = to_q(*r.lo);
@@ -537,6 +557,7 @@ SkeletonNodes SkeletonNodes::find(const SkeletonScene& scene, const NodeFinderOp
     for (Degeneracy d : n.tags) out.m_counts.by_tag.add(d);
   }
   out.m_counts.e4_infinite_families = finder.infinite_families;
+  out.m_counts.inexact_failures = finder.inexact_failures;
   return out;
 }
 

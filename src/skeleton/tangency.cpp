@@ -1,6 +1,7 @@
 #include "penumbra/skeleton/tangency.hpp"
 
 #include "penumbra/skeleton/internal/exact3.hpp"
+#include "penumbra/skeleton/internal/face_location.hpp"
 
 #include <algorithm>
 #include <map>
@@ -55,7 +56,7 @@ Tangency vertex_tangency_impl(const SkeletonScene& s, int v, const V& d) {
     std::vector<int> side;
     bool in_plane = false;
     for (int f : fan.faces) {
-      int sd = sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(f)].normal), d));
+      int sd = sign_int(dot(internal::face_normal<N>(s, f), d));
       side.push_back(sd);
       in_plane = in_plane || sd == 0;
     }
@@ -96,7 +97,7 @@ Tangency vertex_tangency_impl(const SkeletonScene& s, int v, const V& d) {
       if (!generic) continue;
       int crossings = 0;
       for (std::size_t i = 0; i < fan.faces.size(); ++i) {
-        V nrm = L::lift_vector(s.faces()[static_cast<std::size_t>(fan.faces[i])].normal);
+        V nrm = internal::face_normal<N>(s, fan.faces[i]);
         // The half circle meets the face's plane at x = (n·w) d - (n·d) w, oriented to have a positive w part
         V x = dot(nrm, w) * d - dot(nrm, d) * w;
         if (side[i] > 0) x = N(-1) * x;
@@ -140,8 +141,7 @@ Tangency edge_tangency_impl(const SkeletonScene& s, int e, const V& d) {
 template <class V>
 bool lands_from_impl(const SkeletonScene& s, int x, bool is_vertex, const V& d) {
   using N = std::decay_t<decltype(d.x)>;
-  using L = Exact3<N>;
-  auto front = [&](int f) { return sign_int(dot(L::lift_vector(s.faces()[static_cast<std::size_t>(f)].normal), d)) > 0; };
+  auto front = [&](int f) { return sign_int(dot(internal::face_normal<N>(s, f), d)) > 0; };
   auto all_front = [&](const std::vector<int>& fs) { return std::all_of(fs.begin(), fs.end(), front); };
   auto some_front = [&](const std::vector<int>& fs) { return std::any_of(fs.begin(), fs.end(), front); };
   if (is_vertex) {
@@ -180,6 +180,11 @@ bool lands_from(const SkeletonScene& s, int x, bool is_vertex, const Vector_3& d
 bool lands_from(const SkeletonScene& s, int x, bool is_vertex, const QuadraticVector_3& d) {
   return lands_from_impl(s, x, is_vertex, d);
 }
+bool lands_from(const SkeletonScene& s, int x, bool is_vertex, const internal::Double3& d) {
+  return lands_from_impl(s, x, is_vertex, d);
+}
+Tangency vertex_tangency(const SkeletonScene& s, int v, const internal::Double3& d) { return vertex_tangency_impl(s, v, d); }
+Tangency edge_tangency(const SkeletonScene& s, int e, const internal::Double3& d) { return edge_tangency_impl(s, e, d); }
 
 Tangency vertex_tangency(const SkeletonScene& s, int v, const Vector_3& d) { return vertex_tangency_impl(s, v, d); }
 Tangency vertex_tangency(const SkeletonScene& s, int v, const QuadraticVector_3& d) {

@@ -223,6 +223,11 @@ TEST_CASE("bench skeleton: replicated rooms, no violations, exact copies", "[cli
     CHECK(row["violations"] == 0);
     CHECK(row["ev_arcs"].get<int>() > 0);
     CHECK(row["arcs"]["total"].get<int>() > 0);
+    // Inexact nodes against exact ones: |A \ B| - |B \ A| = |A| - |B| for multisets
+    const nlohmann::json& in = row["inexact"];
+    CHECK(in["nodes_missing"].get<long>() - in["nodes_extra"].get<long>() ==
+          row["nodes"].get<long>() - in["nodes"].get<long>());
+    CHECK(in["node_seconds"].get<double>() > 0);
   }
   // One copy: the same nodes as `penumbra skeleton` finds in the file
   RunResult sk = run_cli("skeleton --json " + shell_quote(source_path("degenerate_scenes/box_in_box.obj")));

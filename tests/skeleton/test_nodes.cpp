@@ -600,6 +600,41 @@ TEST_CASE("two closed rooms side by side: lines between them, outside both, are 
   sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
 }
 
+TEST_CASE("inexact predicates: every node the exact re-trace accepts is an exact node", "[skeleton][nodes][inexact]") {
+  // Both modes build the same candidate lines exactly; only the traces differ. So a node of the
+  // inexact finder whose line, traced again exactly, has the node's generators and extremities is
+  // one the exact finder found too: what inexact predicates lose or invent shows up as violations
+  // of check_nodes_exact or as nodes missing from the inexact set, never as wrong nodes that pass.
+  std::vector<std::pair<std::string, MtlResolver>> scenes{{cornell_text(), scenes_mtl()}, {cube_on_floor(), standard_mtl()}};
+  for (const char* name : {"boxes_touching_vertex.obj", "tetra_on_floor.obj"})
+    scenes.emplace_back(slurp(source_path(std::string("degenerate_scenes/") + name)), degenerate_mtl());
+  for (std::size_t k = 0; k < (sanitized_build ? 2 : scenes.size()); ++k) {
+    INFO("scene " << k);
+    auto b = build(scenes[k].first, {}, scenes[k].second);
+    NodeFinderOptions inexact;
+    inexact.predicates = Predicates::inexact;
+    SkeletonNodes in = SkeletonNodes::find(*b->skeleton, inexact);
+    CHECK(check_nodes(in).empty()); // structurally sound either way
+    std::vector<std::string> bad = check_nodes_exact(*b->skeleton, in);
+    std::set<std::size_t> flagged;
+    for (const std::string& v : bad) flagged.insert(static_cast<std::size_t>(std::stoul(v.substr(5))));
+    using Key = std::tuple<NodeType, std::vector<int>, std::vector<int>, std::vector<int>>;
+    std::set<Key> exact;
+    for (const Node& n : b->nodes.nodes()) exact.insert(Key{n.type, n.vertices, n.edges, n.faces});
+    std::size_t accepted = 0;
+    for (std::size_t i = 0; i < in.nodes().size(); ++i) {
+      if (flagged.count(i)) continue;
+      const Node& n = in.nodes()[i];
+      INFO("inexact node " << i << " " << to_string(n.type));
+      CHECK(exact.count(Key{n.type, n.vertices, n.edges, n.faces}) == 1);
+      ++accepted;
+    }
+    CHECK(accepted > 0);
+    // The exact nodes pass the same re-trace
+    CHECK(check_nodes_exact(*b->skeleton, b->nodes).empty());
+  }
+}
+
 TEST_CASE("node and arc counts are invariant under exact motions", "[skeleton][nodes][prop]") {
   const std::pair<const char*, std::string> scenes[] = {{"two triangles: same node and arc counts by type and tag", two_triangles},
                                                         {"triangle over a square: same counts", triangle_over_square},

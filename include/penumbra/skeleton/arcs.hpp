@@ -7,6 +7,7 @@
 // the polygons at the ends of the free segment as its extremities. docs/design.md, "Skeleton arcs".
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/skeleton/predicates_mode.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
 
 #include <array>
@@ -69,6 +70,7 @@ struct ArcCounts {
   /// Nodes at the same place of a support as another (one line, distinct free segments): the
   /// support's intervals are taken between distinct places, the first node standing for the others
   std::uint64_t coincident_nodes = 0;
+  std::uint64_t inexact_failures = 0; ///< inexact mode: interval lines whose trace in double failed
   std::uint64_t operator[](ArcType t) const { return by_type[static_cast<std::size_t>(t)]; }
   std::uint64_t total() const;
 };
@@ -78,7 +80,9 @@ public:
   /// All arcs of the nodes' catalogues. Exact: every order along a support and every traced line.
   /// Cost: O(N k) supports for N nodes of at most k catalogue entries, each sorted and one exact
   /// trace (BVH candidates) per interval.
-  static SkeletonArcs build(const SkeletonScene& scene, const SkeletonNodes& nodes);
+  /// Inexact predicates: each interval's line (constructed exactly) traced in double.
+  static SkeletonArcs build(const SkeletonScene& scene, const SkeletonNodes& nodes,
+                            Predicates predicates = Predicates::exact);
 
   const std::vector<Arc>& arcs() const { return m_arcs; }
   const ArcCounts& counts() const { return m_counts; }

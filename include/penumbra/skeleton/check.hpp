@@ -30,6 +30,13 @@ VertexLinkCheck check_vertex_links(const PointViewer& viewer);
 /// Violations of the nodes' invariants (SkeletonNodes::is_valid), one per line.
 std::vector<std::string> check_nodes(const SkeletonNodes& nodes);
 
+/// Each node's line traced again exactly, every face tested (no BVH), its span recomputed from the
+/// exact positions of its generators: violations where a generator is not on the line, the line is
+/// blocked between them, or its generators, face planes or extremities differ from the node's.
+/// What inexact predicates get wrong (`--predicates inexact`); in exact mode a cross-check of the
+/// BVH and of the recorded parameters.
+std::vector<std::string> check_nodes_exact(const SkeletonScene& scene, const SkeletonNodes& nodes);
+
 /// Violations of the global arcs' invariants, one per line:
 /// - every arc's end nodes exist and lie on its support with its generators (exact incidence);
 /// - node -> arc adjacency is symmetric, and no two arcs share a support and their ordered end nodes;
@@ -47,8 +54,8 @@ std::vector<std::string> check_nodes(const SkeletonNodes& nodes);
 ///   (Parameterisable supports, and sliding vertices with one fan and no edge of more than two
 ///   faces, only: docs/design.md.)
 /// The last two rules hold when every contact is tangent or lands on an object at an end of the free
-/// segment. E4 lines landing on an edge are not built yet (the E4 loop keeps silhouette edges only):
-/// with `gaps` given, findings of those two rules go there instead of into the violations.
+/// segment. With `gaps` given, findings of those two rules go there instead of into the violations
+/// (a scene where the node finder is still incomplete is listed, not failed).
 std::vector<std::string> check_arcs(const SkeletonScene& scene, const SkeletonNodes& nodes, const SkeletonArcs& arcs,
                                     std::vector<std::string>* gaps = nullptr);
 

@@ -60,6 +60,10 @@ TraceResult<N> trace_line(const SkeletonScene& scene, const TraceLine<N>& line, 
 extern template TraceResult<Rational> trace_line(const SkeletonScene&, const TraceLine<Rational>&, const Rational&,
                                                  const Rational&, const std::array<double, 3>&,
                                                  const std::array<double, 3>&, bool);
+/// Inexact mode: every sign of the trace in double from rounded coordinates.
+extern template TraceResult<double> trace_line(const SkeletonScene&, const TraceLine<double>&, const double&,
+                                               const double&, const std::array<double, 3>&,
+                                               const std::array<double, 3>&, bool);
 extern template TraceResult<QuadraticNumber> trace_line(const SkeletonScene&, const TraceLine<QuadraticNumber>&,
                                                         const QuadraticNumber&, const QuadraticNumber&,
                                                         const std::array<double, 3>&, const std::array<double, 3>&,

@@ -4,6 +4,7 @@
 // edges allow the identification of VEE and E4 nodes"), each candidate line traced exactly.
 
 #include "penumbra/skeleton/node.hpp"
+#include "penumbra/skeleton/predicates_mode.hpp"
 #include "penumbra/skeleton/skeleton_scene.hpp"
 
 #include <array>
@@ -15,6 +16,9 @@ namespace penumbra {
 struct NodeFinderOptions {
   bool use_bvh = true; ///< false: every face is tested for every line (the reference in tests)
   bool e4 = true;      ///< the E4 loop, O(E^4) quadruples before pruning
+  /// Inexact: each candidate line (constructed exactly) is traced in double; the loops' filters and
+  /// the nodes' lines stay exact, parameters are the doubles found. To measure what exactness buys.
+  Predicates predicates = Predicates::exact;
 };
 
 class SkeletonNodes {

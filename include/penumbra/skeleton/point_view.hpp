@@ -17,6 +17,7 @@
 // for this purpose (their lines and end points are nodes), so views behind a crossing are exact too.
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/skeleton/predicates_mode.hpp"
 #include "penumbra/skeleton/skeleton_scene.hpp"
 #include "penumbra/view/visible_region.hpp"
 
@@ -70,10 +71,6 @@ struct ChainSegment {
 std::vector<ChainSegment> canonical_chain(const std::vector<ChainSegment>& segments);
 std::vector<ChainSegment> canonical_chain(const std::vector<std::vector<Point_3>>& loops);
 
-/// How the view's predicates are decided: exactly, or (to measure what exactness buys) in double
-/// from rounded coordinates: plane sides, piercing, angular order, hit parameters and the order of
-/// hits. Constructions stay exact, so inexact views are compared with exact ones point by point.
-enum class Predicates { exact, inexact };
 
 class PointViewer {
 public:

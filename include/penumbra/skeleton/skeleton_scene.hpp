@@ -7,6 +7,7 @@
 #include "penumbra/exact/point.hpp"
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/scene.hpp"
+#include "penumbra/skeleton/internal/exact3.hpp"
 
 #include <array>
 #include <memory>
@@ -73,6 +74,10 @@ public:
   const std::vector<SkeletonVertex>& vertices() const { return m_vertices; }
   const std::vector<SkeletonEdge>& edges() const { return m_edges; }
   const std::vector<SkeletonFace>& faces() const { return m_faces; }
+  /// Rounded copies (inexact mode only): vertex v, face f's normal and origin, in double.
+  const internal::Double3& point_d(int v) const { return m_point_d[static_cast<std::size_t>(v)]; }
+  const internal::Double3& normal_d(int f) const { return m_normal_d[static_cast<std::size_t>(f)]; }
+  const internal::Double3& origin_d(int f) const { return m_origin_d[static_cast<std::size_t>(f)]; }
   /// Scene vertices lying exactly in the plane of face f (its own and coplanar others), sorted.
   const std::vector<int>& vertices_in_plane(int f) const { return m_in_plane[static_cast<std::size_t>(f)]; }
   /// The skeleton edge joining scene vertices a and b, or -1.
@@ -99,6 +104,7 @@ private:
   std::vector<SkeletonEdge> m_edges;
   std::vector<SkeletonFace> m_faces;
   std::vector<std::vector<int>> m_in_plane;
+  std::vector<internal::Double3> m_point_d, m_normal_d, m_origin_d;
   std::unique_ptr<Bvh> m_bvh;
   double m_extent = 1;
   std::array<double, 3> m_centre{};

@@ -4,6 +4,7 @@
 // locally cross the sheet of faces there.
 
 #include "penumbra/exact/quadratic_number.hpp"
+#include "penumbra/skeleton/internal/exact3.hpp"
 #include "penumbra/skeleton/skeleton_scene.hpp"
 
 #include <string_view>
@@ -29,6 +30,8 @@ std::string_view to_string(Tangency t);
 /// Exact: signs of dot products of degree 3 (rational d) or in QuadraticNumber.
 Tangency vertex_tangency(const SkeletonScene& scene, int v, const Vector_3& d);
 Tangency vertex_tangency(const SkeletonScene& scene, int v, const QuadraticVector_3& d);
+/// Inexact mode: the same rule with the line's signs in double (fan classification stays exact).
+Tangency vertex_tangency(const SkeletonScene& scene, int v, const internal::Double3& d);
 
 /// Tangency of a line with direction d meeting edge e at an interior point: crossing iff two of
 /// e's faces lie strictly on opposite sides of the plane through the line and e; grazing iff the
@@ -38,6 +41,7 @@ Tangency vertex_tangency(const SkeletonScene& scene, int v, const QuadraticVecto
 Tangency edge_tangency(const SkeletonScene& scene, int e, const Vector_3& d);
 
 Tangency edge_tangency(const SkeletonScene& scene, int e, const QuadraticVector_3& d);
+Tangency edge_tangency(const SkeletonScene& scene, int e, const internal::Double3& d);
 
 /// Landing (line_trace.hpp): whether the ray from a crossing vertex or edge in direction d runs in
 /// the free space in front of the objects there, so that a free segment may end at that contact.
@@ -51,5 +55,6 @@ Tangency edge_tangency(const SkeletonScene& scene, int e, const QuadraticVector_
 /// of every face"). Exact.
 bool lands_from(const SkeletonScene& scene, int v_or_e, bool is_vertex, const Vector_3& d);
 bool lands_from(const SkeletonScene& scene, int v_or_e, bool is_vertex, const QuadraticVector_3& d);
+bool lands_from(const SkeletonScene& scene, int v_or_e, bool is_vertex, const internal::Double3& d);
 
 } // namespace penumbra

@@ -14,6 +14,30 @@ int compare_n(const N& a, const N& b) {
   return sign_int(N(a - b));
 }
 
+/// Scene vertex v, face f's normal and origin in N: exact references, lifted to QuadraticNumber, or
+/// the scene's rounded copies (inexact mode).
+template <class N>
+decltype(auto) scene_point(const SkeletonScene& s, int v) {
+  if constexpr (std::is_same_v<N, double>)
+    return s.point_d(v);
+  else
+    return Exact3<N>::lift_point(s.point(v));
+}
+template <class N>
+decltype(auto) face_normal(const SkeletonScene& s, int f) {
+  if constexpr (std::is_same_v<N, double>)
+    return s.normal_d(f);
+  else
+    return Exact3<N>::lift_vector(s.faces()[static_cast<std::size_t>(f)].normal);
+}
+template <class N>
+decltype(auto) face_origin(const SkeletonScene& s, int f) {
+  if constexpr (std::is_same_v<N, double>)
+    return s.origin_d(f);
+  else
+    return Exact3<N>::lift_point(s.faces()[static_cast<std::size_t>(f)].origin);
+}
+
 /// Where a point of a face's plane lies relative to the face (2D, dropping the dominant axis).
 struct Location {
   enum class Kind { outside, inside, on_vertex, on_edge } kind = Kind::outside;
@@ -29,15 +53,15 @@ Location locate_in_face(const SkeletonScene& s, const SkeletonFace& face, const 
   std::size_t n = face.vertices.size();
   int winding = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Point_3 &a3 = s.point(face.vertices[i]), &b3 = s.point(face.vertices[(i + 1) % n]);
-    const Rational &au = Exact3<Rational>::coord(a3, u), &aw = Exact3<Rational>::coord(a3, w);
-    const Rational &bu = Exact3<Rational>::coord(b3, u), &bw = Exact3<Rational>::coord(b3, w);
-    Rational du = bu - au, dw = bw - aw;
+    // The side's end points in N (in double: the scene's rounded copies)
+    decltype(auto) a3 = scene_point<N>(s, face.vertices[i]);
+    decltype(auto) b3 = scene_point<N>(s, face.vertices[(i + 1) % n]);
+    const N &au = L::coord(a3, u), &aw = L::coord(a3, w), &bu = L::coord(b3, u), &bw = L::coord(b3, w);
     // Orientation of x relative to a -> b
-    int o = sign_int(N(N(du) * (xw - N(aw)) - N(dw) * (xu - N(au))));
-    int ya = compare_n(N(aw), xw), yb = compare_n(N(bw), xw);
+    int o = sign_int(N((bu - au) * (xw - aw) - (bw - aw) * (xu - au)));
+    int ya = compare_n(aw, xw), yb = compare_n(bw, xw);
     if (o == 0) {
-      int xa = compare_n(N(au), xu), xb = compare_n(N(bu), xu);
+      int xa = compare_n(au, xu), xb = compare_n(bu, xu);
       if (xa == 0 && ya == 0) return {Location::Kind::on_vertex, static_cast<int>(i)};
       if (xb == 0 && yb == 0) return {Location::Kind::on_vertex, static_cast<int>((i + 1) % n)};
       if (xa * xb <= 0 && ya * yb <= 0) return {Location::Kind::on_edge, static_cast<int>(i)};
