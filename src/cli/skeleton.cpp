@@ -80,7 +80,7 @@ int run_skeleton(const SkeletonOptions& o) {
     j["polygons"] = scene.polygons.size();
     j["vertices"] = sk.vertices().size();
     j["edges"] = sk.edges().size();
-    j["nodes"] = {{"total", c.total()}, {"by_type", types}, {"at_generator", c.at_generator}};
+    j["nodes"] = {{"total", c.total()}, {"by_type", types}, {"at_generator", c.at_generator}, {"lines_traced", c.lines_traced}};
     j["arcs"] = {{"total", ac.total()},
                  {"by_type", arc_types},
                  {"degeneracies", arc_tags},

@@ -63,17 +63,36 @@ bool same_line(const Node& a, const Node& b) {
 
 class Finder {
 public:
-  Finder(const SkeletonScene& s, const NodeFinderOptions& o) : m_s(s), m_opt(o) {}
+  Finder(const SkeletonScene& s, const NodeFinderOptions& o) : m_s(s), m_opt(o) { find_enclosures(); }
 
   void vv();
   void vee();
   void e4();
-  std::vector<int> enclosures() const;
+
+  // Enclosures (closed convex objects facing inward: rooms). One is left only through its faces:
+  // a segment from a point strictly inside it to a point strictly outside (strictly behind one of
+  // its face planes) crosses its boundary strictly between, so it is blocked. The loops drop such
+  // candidates before tracing them: the contents of a row of rooms do not see the other rooms.
+  void find_enclosures();
+  /// Per enclosure: +1 if p is strictly inside, -1 if strictly behind one of its planes, else 0.
+  std::vector<signed char> sides_of(const Point_3& p) const;
+  /// Per enclosure: +1 if the edge's interior is strictly inside, -1 if the whole edge is strictly
+  /// behind one of its planes, else 0.
+  std::vector<signed char> sides_of_edge(const Point_3& p, const Point_3& q) const;
+  static bool separated(const std::vector<signed char>& a, const std::vector<signed char>& b) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a[k] * b[k] < 0) return true;
+    return false;
+  }
+  std::vector<int> m_enclosure_of;                 ///< per face: its enclosure's index, or -1
+  std::vector<std::vector<int>> m_enclosure_faces; ///< per enclosure: its faces
+  std::vector<std::vector<signed char>> m_vertex_sides, m_edge_sides;
   void face_nodes();
 
   std::vector<Node> nodes;
   std::uint64_t infinite_families = 0;
   std::uint64_t inexact_failures = 0;
+  std::uint64_t lines_traced = 0;
 
 private:
   void consider_rational(const Point_3& p, const Vector_3& d, std::vector<Rational> ts) {
@@ -102,6 +121,7 @@ template <class N>
 void Finder::consider(const TraceLine<N>& line, const N& lo, const N& hi, const std::array<double, 3>& r0,
                       const std::array<double, 3>& r1, bool refs_accurate) {
   bool bvh = m_opt.use_bvh && refs_accurate;
+  ++lines_traced;
   if (m_opt.predicates == Predicates::inexact) {
     TraceLine<double> dl{internal::to_double3(line.p), internal::to_double3(line.d)};
     try {
@@ -203,6 +223,7 @@ void Finder::vv() {
     if (m_s.vertices()[i].faces.empty()) continue;
     for (std::size_t j = i + 1; j < nv; ++j) {
       if (m_s.vertices()[j].faces.empty()) continue;
+      if (separated(m_vertex_sides[i], m_vertex_sides[j])) continue; // in an enclosure and behind it
       const Point_3 &a = m_s.point(static_cast<int>(i)), &b = m_s.point(static_cast<int>(j));
       consider_rational(a, b - a, {Rational(0), Rational(1)});
     }
@@ -224,7 +245,7 @@ void Finder::vee() {
     for (std::size_t e = 0; e < ne; ++e) {
       const Point_3 &a = m_s.point(edges[e].v0), &b = m_s.point(edges[e].v1);
       normal[e] = cross(a - p, b - p);
-      if (normal[e].is_zero()) continue;
+      if (normal[e].is_zero() || separated(m_vertex_sides[v], m_edge_sides[e])) continue;
       if (edge_tangency(m_s, static_cast<int>(e), a - p) == Tangency::crossing &&
           !lands_from(m_s, static_cast<int>(e), false, p - a))
         continue;
@@ -236,6 +257,7 @@ void Finder::vee() {
                     &b1 = m_s.point(edges[static_cast<std::size_t>(e1)].v1);
       for (std::size_t j = i + 1; j < seen.size(); ++j) {
         int e2 = seen[j];
+        if (separated(m_edge_sides[static_cast<std::size_t>(e1)], m_edge_sides[static_cast<std::size_t>(e2)])) continue;
         const Point_3 &a2 = m_s.point(edges[static_cast<std::size_t>(e2)].v0),
                       &b2 = m_s.point(edges[static_cast<std::size_t>(e2)].v1);
         // The plane (v, e1) must cut e2 strictly inside, and (v, e2) cut e1
@@ -254,15 +276,16 @@ void Finder::vee() {
   }
 }
 
-std::vector<int> Finder::enclosures() const {
-  // Per face: its object if that object is closed (each of its edges has two of its faces), convex
-  // and facing inward (every vertex of the object on or in front of every face plane), else -1
+void Finder::find_enclosures() {
+  // A face's object is an enclosure if it is closed (each of its edges has two of its faces), convex
+  // and facing inward (every vertex of the object on or in front of every face plane)
   const Scene& scene = m_s.scene();
   std::size_t nf = m_s.faces().size();
   std::map<int, std::vector<int>> faces_of;
   for (std::size_t f = 0; f < nf; ++f) faces_of[scene.polygons[f].object].push_back(static_cast<int>(f));
-  std::vector<int> out(nf, -1);
+  m_enclosure_of.assign(nf, -1);
   for (const auto& [object, fs] : faces_of) {
+    if (!m_opt.enclosures) break;
     bool ok = fs.size() >= 4;
     std::set<int> vertices;
     for (int f : fs)
@@ -271,13 +294,46 @@ std::vector<int> Finder::enclosures() const {
       const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(fs[k])];
       for (int e : face.edges) {
         int mine = 0;
-        for (int g : m_s.edges()[static_cast<std::size_t>(e)].faces) mine += scene.polygons[static_cast<std::size_t>(g)].object == object;
+        for (int g : m_s.edges()[static_cast<std::size_t>(e)].faces)
+          mine += scene.polygons[static_cast<std::size_t>(g)].object == object;
         ok = ok && mine == 2;
       }
       for (int v : vertices) ok = ok && sgn(dot(face.normal, m_s.point(v) - face.origin)) >= 0;
     }
-    if (ok)
-      for (int f : fs) out[static_cast<std::size_t>(f)] = object;
+    if (!ok) continue;
+    for (int f : fs) m_enclosure_of[static_cast<std::size_t>(f)] = static_cast<int>(m_enclosure_faces.size());
+    m_enclosure_faces.push_back(fs);
+  }
+  for (std::size_t v = 0; v < m_s.vertices().size(); ++v) m_vertex_sides.push_back(sides_of(m_s.point(static_cast<int>(v))));
+  for (const SkeletonEdge& e : m_s.edges()) m_edge_sides.push_back(sides_of_edge(m_s.point(e.v0), m_s.point(e.v1)));
+}
+
+std::vector<signed char> Finder::sides_of(const Point_3& p) const {
+  std::vector<signed char> out;
+  for (const std::vector<int>& fs : m_enclosure_faces) {
+    bool in = true, behind = false;
+    for (int f : fs) {
+      const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
+      int sp = sgn(dot(face.normal, p - face.origin));
+      in = in && sp > 0;
+      behind = behind || sp < 0;
+    }
+    out.push_back(static_cast<signed char>(in ? 1 : behind ? -1 : 0));
+  }
+  return out;
+}
+
+std::vector<signed char> Finder::sides_of_edge(const Point_3& p, const Point_3& q) const {
+  std::vector<signed char> out;
+  for (const std::vector<int>& fs : m_enclosure_faces) {
+    bool in = true, behind = false;
+    for (int f : fs) {
+      const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
+      int sp = sgn(dot(face.normal, p - face.origin)), sq = sgn(dot(face.normal, q - face.origin));
+      in = in && sp >= 0 && sq >= 0 && (sp > 0 || sq > 0);
+      behind = behind || (sp < 0 && sq < 0);
+    }
+    out.push_back(static_cast<signed char>(in ? 1 : behind ? -1 : 0));
   }
   return out;
 }
@@ -351,41 +407,24 @@ void Finder::e4() {
     int q1 = sgn(dot(w.m1, q - w.a)), q2 = sgn(dot(w.m2, q - w.a));
     return (p1 > 0 && p2 > 0 && q1 > 0 && q2 > 0) || (p1 < 0 && p2 < 0 && q1 < 0 && q2 < 0);
   };
+  // Enclosures: an edge strictly inside one and an edge strictly behind one of its planes have no
+  // common free line (bit 4); a line landing on an edge of the enclosure itself runs inside it near
+  // that edge, so it cannot reach an edge behind
+  for (std::size_t i = 0; i < ne; ++i)
+    for (std::size_t j = i + 1; j < ne; ++j)
+      if (separated(m_edge_sides[i], m_edge_sides[j])) {
+        rel[i * ne + j] |= 4;
+        rel[j * ne + i] |= 4;
+      }
   auto lands = [&](std::size_t i, std::size_t j) {
     const Wedge& w = wedge[i];
     for (const Point_3* x : {&m_s.point(edges[j].v0), &m_s.point(edges[j].v1)})
       for (const Vector_3& n : w.normal)
         if (sgn(dot(n, *x - w.a)) <= 0) return false;
-    return true;
+    int o = m_enclosure_of[static_cast<std::size_t>(edges[i].faces[0])];
+    return o < 0 || o != m_enclosure_of[static_cast<std::size_t>(edges[i].faces[1])] ||
+           m_edge_sides[j][static_cast<std::size_t>(o)] >= 0;
   };
-  // An enclosure (a closed convex object facing inward: a room) is left only through its faces: a
-  // segment from a point of it (inside or on it) to a point strictly outside is blocked. So edges
-  // i in one and j all strictly behind one of its face planes have no common free line (bit 4):
-  // the rooms of a row do not see each other.
-  std::vector<int> enclosure_of = enclosures();
-  std::map<int, std::vector<int>> enclosure_faces;
-  for (std::size_t f = 0; f < enclosure_of.size(); ++f)
-    if (enclosure_of[f] >= 0) enclosure_faces[enclosure_of[f]].push_back(static_cast<int>(f));
-  for (const auto& [object, fs] : enclosure_faces) {
-    std::vector<std::size_t> in, out;
-    for (std::size_t e = 0; e < ne; ++e) {
-      const Point_3 &p = m_s.point(edges[e].v0), &q = m_s.point(edges[e].v1);
-      bool inside = true, behind = false;
-      for (int f : fs) {
-        const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
-        int sp = sgn(dot(face.normal, p - face.origin)), sq = sgn(dot(face.normal, q - face.origin));
-        inside = inside && sp >= 0 && sq >= 0;
-        behind = behind || (sp < 0 && sq < 0);
-      }
-      if (inside) in.push_back(e);
-      if (behind) out.push_back(e);
-    }
-    for (std::size_t i : in)
-      for (std::size_t j : out) {
-        rel[i * ne + j] |= 4;
-        rel[j * ne + i] |= 4;
-      }
-  }
   for (std::size_t i = 0; i < ne; ++i)
     for (std::size_t j = 0; j < ne; ++j) {
       if (i == j || !crossing(i, j)) continue;
@@ -505,13 +544,18 @@ void Finder::face_nodes() {
       if (sgn(sa) * sgn(sb) >= 0) continue;
       pierce.push_back(a + Rational(sa / (sa - sb)) * (b - a));
     }
+    std::vector<std::vector<signed char>> sides;
+    for (const Point_3& x : pierce) sides.push_back(sides_of(x));
     for (int w : m_s.vertices_in_plane(static_cast<int>(f))) {
       const Point_3& p = m_s.point(w);
-      for (const Point_3& x : pierce) consider_rational(p, x - p, {Rational(0), Rational(1)});
+      for (std::size_t i = 0; i < pierce.size(); ++i)
+        if (!separated(m_vertex_sides[static_cast<std::size_t>(w)], sides[i]))
+          consider_rational(p, pierce[i] - p, {Rational(0), Rational(1)});
     }
     for (std::size_t i = 0; i < pierce.size(); ++i)
       for (std::size_t j = i + 1; j < pierce.size(); ++j)
-        if (!(pierce[i] == pierce[j])) consider_rational(pierce[i], pierce[j] - pierce[i], {Rational(0), Rational(1)});
+        if (!(pierce[i] == pierce[j]) && !separated(sides[i], sides[j]))
+          consider_rational(pierce[i], pierce[j] - pierce[i], {Rational(0), Rational(1)});
   }
   // FF: the line common to two face planes, where it meets both faces
   for (std::size_t f = 0; f < faces.size(); ++f)
@@ -558,6 +602,7 @@ SkeletonNodes SkeletonNodes::find(const SkeletonScene& scene, const NodeFinderOp
   }
   out.m_counts.e4_infinite_families = finder.infinite_families;
   out.m_counts.inexact_failures = finder.inexact_failures;
+  out.m_counts.lines_traced = finder.lines_traced;
   return out;
 }
 

@@ -600,6 +600,28 @@ TEST_CASE("two closed rooms side by side: lines between them, outside both, are 
   sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
 }
 
+TEST_CASE("two furnished rooms: the enclosure pruning changes no node", "[skeleton][nodes]") {
+  // Rooms [0,4]^3 and [5,9] x [0,4] x [0,4] facing inward, each with a box standing on its floor
+  // and one floating; the light floats in the first. Pruning candidates between one room's inside
+  // and the other must drop only lines that are blocked anyway: the same nodes as without it.
+  std::string obj = "mtllib std.mtl\n" + box_obj("room_a", "white", {0, 0, 0}, {4, 4, 4}, true) +
+                    box_obj("stand_a", "white", {1, 0, 1}, {2, 1, 3}) + box_obj("light", "light", {2, 2, 2}, {3, 3, 3}) +
+                    box_obj("room_b", "white", {5, 0, 0}, {9, 4, 4}, true) +
+                    box_obj("stand_b", "white", {6, 0, 2}, {8, 2, 3}) + box_obj("float_b", "white", {7, 2, 1}, {8, 3, 2});
+  NodeFinderOptions reference;
+  reference.enclosures = false;
+  reference.e4 = !sanitized_build;
+  NodeFinderOptions pruned = reference;
+  pruned.enclosures = true;
+  auto a = build(obj, reference);
+  auto b = build(obj, pruned);
+  INFO(describe(a->nodes.counts()));
+  require_same_nodes(a->nodes, b->nodes);
+  CHECK(a->nodes.counts()[NodeType::VV] > 0);
+  INFO("lines traced " << a->nodes.counts().lines_traced << " without, " << b->nodes.counts().lines_traced << " with");
+  CHECK(b->nodes.counts().lines_traced < a->nodes.counts().lines_traced); // it does drop candidates
+}
+
 TEST_CASE("inexact predicates: every node the exact re-trace accepts is an exact node", "[skeleton][nodes][inexact]") {
   // Both modes build the same candidate lines exactly; only the traces differ. So a node of the
   // inexact finder whose line, traced again exactly, has the node's generators and extremities is
@@ -668,6 +690,7 @@ TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance of node
   const NodeCounts& c = b->nodes.counts();
   INFO(describe(c));
   CHECK(c[NodeType::VV] > 0);
+  if (sanitized_build) return; // the moved copy's nodes take minutes under ASan; the GCC build runs it
   // A rotation with a scale by 1/2 and a shift: same counts by type and tag. (Not a mirror: the
   // red wall is not planar and is split at its vertex 1, which a mirror's reversed winding moves,
   // so a mirrored Cornell box is a different scene.)
@@ -893,6 +916,7 @@ TEST_CASE("arcs of every scene file: lines sampled inside each arc agree with it
   for (std::size_t i = 0; i < files.size(); i += sanitized_build ? 4 : 1) {
     const std::filesystem::path& obj = files[i];
     if (known.count(obj.filename().string())) continue;
+    if (sanitized_build && obj.filename() == "furnished_room.obj") continue; // minutes under ASan
     MtlResolver mtl = [dir = obj.parent_path()](const std::string& name) -> std::optional<std::string> {
       return slurp(dir / name);
     };

@@ -63,6 +63,7 @@ struct NodeCounts {
   std::uint64_t e4_infinite_families = 0; ///< quadruples of edges with infinitely many transversals (not nodes)
   std::uint64_t at_generator = 0;         ///< nodes whose free segment ends at a generator (on either side)
   std::uint64_t inexact_failures = 0;     ///< inexact mode: candidate lines whose trace in double failed (contradictory signs)
+  std::uint64_t lines_traced = 0;         ///< candidate lines traced by the loops
   std::uint64_t operator[](NodeType t) const { return by_type[static_cast<std::size_t>(t)]; }
   std::uint64_t total() const;
 };

@@ -16,6 +16,9 @@ namespace penumbra {
 struct NodeFinderOptions {
   bool use_bvh = true; ///< false: every face is tested for every line (the reference in tests)
   bool e4 = true;      ///< the E4 loop, O(E^4) quadruples before pruning
+  /// Drop candidates between the inside of an enclosure (a room) and the outside (exact; false:
+  /// the reference in tests)
+  bool enclosures = true;
   /// Inexact: each candidate line (constructed exactly) is traced in double; the loops' filters and
   /// the nodes' lines stay exact, parameters are the doubles found. To measure what exactness buys.
   Predicates predicates = Predicates::exact;
