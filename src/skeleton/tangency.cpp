@@ -137,7 +137,6 @@ Tangency edge_tangency_impl(const SkeletonScene& s, int e, const V& d) {
   return grazing ? Tangency::grazing : Tangency::tangent;
 }
 
-
 template <class V>
 bool lands_from_impl(const SkeletonScene& s, int x, bool is_vertex, const V& d) {
   using N = std::decay_t<decltype(d.x)>;
@@ -174,6 +173,7 @@ bool lands_from_impl(const SkeletonScene& s, int x, bool is_vertex, const V& d) 
   }
   return true;
 }
+
 } // namespace
 
 bool lands_from(const SkeletonScene& s, int x, bool is_vertex, const Vector_3& d) { return lands_from_impl(s, x, is_vertex, d); }

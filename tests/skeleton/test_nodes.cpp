@@ -627,9 +627,11 @@ TEST_CASE("inexact predicates: every node the exact re-trace accepts is an exact
   // inexact finder whose line, traced again exactly, has the node's generators and extremities is
   // one the exact finder found too: what inexact predicates lose or invent shows up as violations
   // of check_nodes_exact or as nodes missing from the inexact set, never as wrong nodes that pass.
-  std::vector<std::pair<std::string, MtlResolver>> scenes{{cornell_text(), scenes_mtl()}, {cube_on_floor(), standard_mtl()}};
+  // (Under ASan the two small scenes only: the Cornell box's two finders and re-traces take minutes)
+  std::vector<std::pair<std::string, MtlResolver>> scenes{{cube_on_floor(), standard_mtl()}};
   for (const char* name : {"boxes_touching_vertex.obj", "tetra_on_floor.obj"})
     scenes.emplace_back(slurp(source_path(std::string("degenerate_scenes/") + name)), degenerate_mtl());
+  scenes.emplace_back(cornell_text(), scenes_mtl());
   for (std::size_t k = 0; k < (sanitized_build ? 2 : scenes.size()); ++k) {
     INFO("scene " << k);
     auto b = build(scenes[k].first, {}, scenes[k].second);
