@@ -68,25 +68,6 @@ public:
   void vv();
   void vee();
   void e4();
-
-  // Enclosures (closed convex objects facing inward: rooms). One is left only through its faces:
-  // a segment from a point strictly inside it to a point strictly outside (strictly behind one of
-  // its face planes) crosses its boundary strictly between, so it is blocked. The loops drop such
-  // candidates before tracing them: the contents of a row of rooms do not see the other rooms.
-  void find_enclosures();
-  /// Per enclosure: +1 if p is strictly inside, -1 if strictly behind one of its planes, else 0.
-  std::vector<signed char> sides_of(const Point_3& p) const;
-  /// Per enclosure: +1 if the edge's interior is strictly inside, -1 if the whole edge is strictly
-  /// behind one of its planes, else 0.
-  std::vector<signed char> sides_of_edge(const Point_3& p, const Point_3& q) const;
-  static bool separated(const std::vector<signed char>& a, const std::vector<signed char>& b) {
-    for (std::size_t k = 0; k < a.size(); ++k)
-      if (a[k] * b[k] < 0) return true;
-    return false;
-  }
-  std::vector<int> m_enclosure_of;                 ///< per face: its enclosure's index, or -1
-  std::vector<std::vector<int>> m_enclosure_faces; ///< per enclosure: its faces
-  std::vector<std::vector<signed char>> m_vertex_sides, m_edge_sides;
   void face_nodes();
 
   std::vector<Node> nodes;
@@ -111,6 +92,25 @@ private:
 
   void coplanar_quadruple(const std::array<std::size_t, 4>& q, std::size_t x, std::size_t y,
                           const std::vector<PluckerLine>& lines);
+
+  // Enclosures (closed convex objects facing inward: rooms). One is left only through its faces:
+  // a segment from a point strictly inside it to a point strictly outside (strictly behind one of
+  // its face planes) crosses its boundary strictly between, so it is blocked. The loops drop such
+  // candidates before tracing them: the contents of a row of rooms do not see the other rooms.
+  void find_enclosures();
+  /// Per enclosure: +1 if p is strictly inside, -1 if strictly behind one of its planes, else 0.
+  std::vector<signed char> sides_of(const Point_3& p) const;
+  /// Per enclosure: +1 if the edge's interior is strictly inside, -1 if the whole edge is strictly
+  /// behind one of its planes, else 0.
+  std::vector<signed char> sides_of_edge(const Point_3& p, const Point_3& q) const;
+  static bool separated(const std::vector<signed char>& a, const std::vector<signed char>& b) {
+    for (std::size_t k = 0; k < a.size(); ++k)
+      if (a[k] * b[k] < 0) return true;
+    return false;
+  }
+  std::vector<int> m_enclosure_of;                 ///< per face: its enclosure's index, or -1
+  std::vector<std::vector<int>> m_enclosure_faces; ///< per enclosure: its faces
+  std::vector<std::vector<signed char>> m_vertex_sides, m_edge_sides;
 
   const SkeletonScene& m_s;
   NodeFinderOptions m_opt;

@@ -47,8 +47,9 @@ std::vector<std::string> check_nodes_exact(const SkeletonScene& scene, const Ske
 ///   extremities (a hit moving off an edge); otherwise a node inside the arc is missing;
 /// - the catalogue of an untagged node off every face plane whose free segment ends at no generator:
 ///   VV(v1, v2) has, for each edge e at v1 (and likewise at v2), exactly one arc EV(v2, e) if e is a
-///   silhouette for v2 - v1, or if e is crossed and both its faces face v2 (lines then land on e),
-///   and none otherwise; VEE(v, e1, e2) one or two on each of EV(v, e1) and EV(v, e2), and on
+///   silhouette for v2 - v1, or if e is crossed, both its faces face v2 (lines then land on e) and
+///   v1 is an object's corner or on a flat sheet; none otherwise (at a room's corner such lines
+///   run into the room and out at once), and no rule at a saddle; VEE(v, e1, e2) one or two on each of EV(v, e1) and EV(v, e2), and on
 ///   EEE(e, e1, e2) for an edge e at v the same count as VV's if v is at an end of the span, else one
 ///   for a silhouette e and none otherwise; E4 one or two on each of its four EEE swaths.
 ///   (Parameterisable supports, and sliding vertices with one fan and no edge of more than two
