@@ -593,10 +593,12 @@ TEST_CASE("penumbra check --json meets every degenerate scene's expectations", "
 
 TEST_CASE("penumbra skeleton --check passes on every degenerate scene and scene file", "[regression][degenerate][skeleton]") {
   // The consistency checker (skeleton/check.hpp): nodes, and every vertex's links. Under ASan every
-  // third scene (the optimised builds run them all).
+  // third corpus scene and none of scenes/ (the Cornell box's check alone takes 47 s there on an idle
+  // machine, over the CLI runner's 60 s under parallel ctest); the optimised builds run them all.
   std::vector<fs::path> files = corpus_scenes();
-  for (const char* name : {"cornell_box.obj", "furnace_box.obj", "furnished_room.obj"})
-    files.push_back(fs::path(PENUMBRA_SOURCE_DIR) / "scenes" / name);
+  if (!test::sanitized_build)
+    for (const char* name : {"cornell_box.obj", "furnace_box.obj", "furnished_room.obj"})
+      files.push_back(fs::path(PENUMBRA_SOURCE_DIR) / "scenes" / name);
   std::size_t stride = test::sanitized_build ? 3 : 1;
   int passed = 0;
   for (std::size_t i = 0; i < files.size(); i += stride) {
