@@ -10,6 +10,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "build_kind.hpp"
+
 namespace penumbra::test {
 
 struct RunResult {
@@ -32,14 +34,17 @@ inline std::string shell_quote(const std::string& s) {
 }
 
 /// Run `penumbra ARGS` (ARGS already shell-quoted by the caller) and capture everything. A run that
-/// takes more than a minute is killed (status 124), so a hang fails the test instead of the suite.
+/// takes more than a minute (three under the sanitizers, which run the optimised code 20-40 times slower
+/// and share the cores with parallel ctest) is killed (status 124), so a hang fails the test instead
+/// of the suite.
 inline RunResult run_cli(const std::string& args) {
   static int counter = 0;
   std::filesystem::path dir = std::filesystem::temp_directory_path() / ("penumbra-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::string tag = std::to_string(counter++);
   std::filesystem::path out = dir / ("out" + tag), err = dir / ("err" + tag);
-  std::string cmd = "timeout 60 " + shell_quote(PENUMBRA_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
+  const char* limit = sanitized_build ? "timeout 180 " : "timeout 60 ";
+  std::string cmd = limit + shell_quote(PENUMBRA_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string() + " </dev/null";
   int raw = std::system(cmd.c_str());
   RunResult r;
   r.status = raw != -1 && WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
