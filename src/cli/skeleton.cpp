@@ -80,6 +80,9 @@ int run_skeleton(const SkeletonOptions& o) {
     j["polygons"] = scene.polygons.size();
     j["vertices"] = sk.vertices().size();
     j["edges"] = sk.edges().size();
+    nlohmann::ordered_json hollow = nlohmann::ordered_json::array();
+    for (int object : sk.hollow_objects()) hollow.push_back(scene.objects[static_cast<std::size_t>(object)].name);
+    j["hollow_objects"] = hollow;
     j["nodes"] = {{"total", c.total()}, {"by_type", types}, {"at_generator", c.at_generator}, {"lines_traced", c.lines_traced}};
     j["arcs"] = {{"total", ac.total()},
                  {"by_type", arc_types},
@@ -109,6 +112,9 @@ int run_skeleton(const SkeletonOptions& o) {
     std::cout << "penumbra skeleton: " << o.scene << '\n';
     std::cout << "  polygons " << scene.polygons.size() << ", vertices " << sk.vertices().size() << ", edges "
               << sk.edges().size() << '\n';
+    for (int object : sk.hollow_objects())
+      std::cout << "  object '" << scene.objects[static_cast<std::size_t>(object)].name
+                << "' is a closed box around the scene facing outward: the skeleton faces it inward (a room)\n";
     std::cout << "  nodes    " << c.total() << ':';
     for (NodeType t : all_node_types) std::cout << ' ' << to_string(t) << ' ' << c[t];
     std::cout << "\n  arcs     " << ac.total() << ':';

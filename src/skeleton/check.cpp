@@ -31,7 +31,7 @@ std::vector<std::string> check_point_view(const PointViewer& viewer, const Point
   const Point_3& P = view.viewpoint;
   auto in_front = [&](int q) {
     const SkeletonFace& f = s.faces()[static_cast<std::size_t>(q)];
-    return sgn(dot(f.normal, P - f.origin)) > 0;
+    return sgn(dot(f.normal, P - f.origin)) * (f.reversed ? -1 : 1) > 0; // the polygon's own front
   };
   if (view.inconsistencies > 0)
     out.push_back(std::to_string(view.inconsistencies) + " traced lines of " + to_string(P) +

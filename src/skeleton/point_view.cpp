@@ -212,9 +212,9 @@ ViewGenerator edge_generator(const SkeletonScene& s, int e, int source) {
   int poly = edge.faces.front();
   if (std::find(edge.faces.begin(), edge.faces.end(), source) != edge.faces.end()) poly = source;
   const SkeletonFace& f = s.faces()[static_cast<std::size_t>(poly)];
-  int side = 0;
-  for (std::size_t i = 0; i < f.edges.size(); ++i)
-    if (f.edges[i] == e) side = static_cast<int>(i);
+  int side = 0, n = static_cast<int>(f.edges.size());
+  for (int i = 0; i < n; ++i)
+    if (f.edges[static_cast<std::size_t>(i)] == e) side = f.reversed ? (2 * n - 2 - i) % n : i; // the polygon's side
   return {poly == source ? ViewGenerator::Kind::source_edge : ViewGenerator::Kind::blocker_edge, poly, side};
 }
 
@@ -331,7 +331,8 @@ PointView PointViewer::view(const Point_3& P) const {
     offset[f] = dot(faces[f].normal, faces[f].origin - P);
     normal_d[f] = to_doubles(faces[f].normal);
     offset_d[f] = ddot(normal_d[f], dsub(to_doubles(faces[f].origin), pd));
-    front[f] = inexact ? -dsign(offset_d[f]) : -sign(offset[f]);
+    // Light is one-sided about the polygon's own normal (a hollow shell's faces are reversed)
+    front[f] = (inexact ? -dsign(offset_d[f]) : -sign(offset[f])) * (faces[f].reversed ? -1 : 1);
   }
   std::vector<int> all_faces(faces.size());
   for (std::size_t f = 0; f < faces.size(); ++f) all_faces[f] = static_cast<int>(f);
@@ -536,18 +537,20 @@ PointView PointViewer::view(const Point_3& P) const {
 VisibleRegion PointViewer::visible_region(const PointView& view, int source) const {
   const SkeletonScene& s = *m_scene;
   const SkeletonFace& face = s.faces()[static_cast<std::size_t>(source)];
+  // The source's own orientation (light is one-sided; a hollow shell's skeleton face is reversed)
+  const Vector_3 normal = face.reversed ? -face.normal : face.normal;
   const Point_3& P = view.viewpoint;
   VisibleRegion region;
   region.source = source;
   region.viewpoint = P;
-  Rational offset = dot(face.normal, face.origin - P);
+  Rational offset = dot(normal, face.origin - P);
   if (sign(offset) >= 0) return region; // not strictly in front
   auto it = view.arcs_of.find(source);
   if (it == view.arcs_of.end()) return region;
 
   // The arcs' traces on the source's plane, oriented with the seen side on the left
   auto project = [&](const Vector_3& d) {
-    Rational nd = dot(face.normal, d);
+    Rational nd = dot(normal, d);
     if (sign(nd) == 0) throw std::logic_error("point view: an arc of polygon " + std::to_string(source) +
                                               " ends on a line parallel to its plane");
     Rational t = offset / nd;
@@ -559,7 +562,7 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
     const PointViewArc& arc = view.arcs[static_cast<std::size_t>(a)];
     Point_3 A = project(arc.from), B = project(arc.to);
     int want = side == 0 ? -1 : 1;
-    int o = sign(dot(arc.plane_normal, cross(face.normal, B - A)));
+    int o = sign(dot(arc.plane_normal, cross(normal, B - A)));
     if (o == 0) throw std::logic_error("point view: an arc of polygon " + std::to_string(source) + " has no side");
     if (o != want) std::swap(A, B);
     segments.push_back({A, B});
@@ -619,6 +622,7 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
         const SkeletonFace& pf = s.faces()[static_cast<std::size_t>(poly)];
         int index = static_cast<int>(std::find(pf.vertices.begin(), pf.vertices.end(), static_cast<int>(v)) -
                                      pf.vertices.begin());
+        if (pf.reversed) index = static_cast<int>(pf.vertices.size()) - 1 - index; // the polygon's vertex
         rv.generators.push_back(
             {poly == source ? ViewGenerator::Kind::source_vertex : ViewGenerator::Kind::blocker_vertex, poly, index});
         vertex_positions.insert(s.point(static_cast<int>(v)));
@@ -658,7 +662,7 @@ VisibleRegion PointViewer::visible_region(const PointView& view, int source) con
   }
   region.blockers = static_cast<int>(blockers.size());
   std::vector<std::vector<Point_3>> own(1);
-  for (int v : face.vertices) own[0].push_back(s.point(v));
+  for (int v : s.scene().polygons[static_cast<std::size_t>(source)].vertices) own[0].push_back(s.point(v));
   region.unoccluded = chain == canonical_chain(own);
   return region;
 }

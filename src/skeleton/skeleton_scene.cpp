@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <set>
 #include <stdexcept>
 
 namespace penumbra {
@@ -132,6 +133,7 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     }
     m_faces.push_back(std::move(face));
   }
+  find_hollow();
   // Renumber edges in (v0, v1) order so that indices do not depend on adjacency's order
   std::vector<int> renumber(m_edges.size());
   {
@@ -375,6 +377,64 @@ std::vector<int> SkeletonScene::faces_near_line(const std::array<double, 3>& p, 
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+void SkeletonScene::find_hollow() {
+  // An object is a hollow shell when it is closed (each of its edges has exactly two of its faces),
+  // convex and facing outward (every vertex of it on or behind every face plane), and a vertex of
+  // another object lies strictly behind all its face planes (inside it): the scene is built inside
+  // a closed box whose backs it sees. The skeleton faces such a shell inward, as a room: normals
+  // negated, vertices reversed (counter-clockwise about the new normal), each side's edge kept.
+  const Scene& scene = *m_scene;
+  std::map<int, std::vector<int>> faces_of;
+  for (std::size_t f = 0; f < m_faces.size(); ++f) faces_of[scene.polygons[f].object].push_back(static_cast<int>(f));
+  m_hollow.clear();
+  for (const auto& [object, fs] : faces_of) {
+    bool closed = fs.size() >= 4;
+    std::set<int> own;
+    for (int f : fs) {
+      const SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];
+      own.insert(face.vertices.begin(), face.vertices.end());
+      for (int e : face.edges) {
+        int mine = 0;
+        for (int g : m_edges[static_cast<std::size_t>(e)].faces)
+          mine += scene.polygons[static_cast<std::size_t>(g)].object == object;
+        closed = closed && mine == 2;
+      }
+    }
+    if (!closed) continue;
+    auto behind = [&](const Point_3& p, bool strictly) {
+      for (int f : fs) {
+        const SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];
+        int side = sgn(dot(face.normal, p - face.origin));
+        if (side > 0 || (strictly && side == 0)) return false;
+      }
+      return true;
+    };
+    bool outward = std::all_of(own.begin(), own.end(),
+                               [&](int v) { return behind(scene.vertices[static_cast<std::size_t>(v)], false); });
+    if (!outward) continue;
+    bool holds = false;
+    for (std::size_t f = 0; f < m_faces.size() && !holds; ++f) {
+      if (scene.polygons[f].object == object) continue;
+      for (int v : m_faces[f].vertices)
+        if (!own.count(v) && behind(scene.vertices[static_cast<std::size_t>(v)], true)) holds = true;
+    }
+    if (!holds) continue;
+    m_hollow.push_back(object);
+    for (int f : fs) {
+      SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];
+      std::size_t n = face.vertices.size();
+      // Side i of the reversed face runs r[i] = v[n-1-i] -> v[n-2-i]: the old side n-2-i
+      std::vector<int> edges(n);
+      for (std::size_t i = 0; i < n; ++i) edges[i] = face.edges[(2 * n - 2 - i) % n];
+      std::reverse(face.vertices.begin(), face.vertices.end());
+      face.edges = std::move(edges);
+      face.normal = -face.normal;
+      face.reversed = true;
+      face.origin = scene.vertices[static_cast<std::size_t>(face.vertices[0])];
+    }
+  }
 }
 
 bool SkeletonScene::is_valid(std::ostream* why) const {

@@ -382,6 +382,18 @@ void sample_pencil_arcs(const Built& b, const SkeletonArcs& arcs, int per_arc) {
   REQUIRE(!m);
 }
 
+/// The whole scene's arcs: the strict checker finds no violation and no gap, and lines sampled inside
+/// every pencil arc agree with it.
+void require_clean_arcs(const Built& b) {
+  SkeletonArcs arcs = arcs_of(b);
+  std::vector<std::string> gaps;
+  std::vector<std::string> violations = check_arcs(*b.skeleton, b.nodes, arcs, &gaps);
+  INFO(violations.size() << " violations; " << gaps.size() << " gaps");
+  CHECK(violations.empty());
+  CHECK(gaps.empty());
+  sample_pencil_arcs(b, arcs, sanitized_build ? 1 : 4);
+}
+
 std::string describe(const ArcCounts& c) {
   std::ostringstream os;
   for (ArcType t : all_arc_types) os << to_string(t) << ' ' << c[t] << ' ';
@@ -553,13 +565,7 @@ TEST_CASE("a chair's back on its seat, sharing the seat's front edge: each objec
   CHECK(r.hi_at_generator);
   CHECK(std::binary_search(r.vertices.begin(), r.vertices.end(), v));
   // The whole scene: the checker passes and lines sampled inside every pencil arc agree with it
-  SkeletonArcs arcs = arcs_of(*b);
-  std::vector<std::string> gaps;
-  std::vector<std::string> violations = check_arcs(s, b->nodes, arcs, &gaps);
-  INFO(violations.size() << " violations; " << gaps.size() << " gaps");
-  CHECK(violations.empty());
-  CHECK(gaps.empty());
-  sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
+  require_clean_arcs(*b);
 }
 
 TEST_CASE("two closed rooms side by side: lines between them, outside both, are complete", "[skeleton][arcs]") {
@@ -598,6 +604,61 @@ TEST_CASE("two closed rooms side by side: lines between them, outside both, are 
   }
   CHECK(found);
   sample_pencil_arcs(*b, arcs, sanitized_build ? 1 : 4);
+}
+
+TEST_CASE("a scene inside an outward closed box: the skeleton faces the box inward, as a room", "[skeleton][nodes]") {
+  // Outer box [0,4]^3 facing outward (from inside one sees its backs), a box [1,3]^3 inside it. The
+  // line through the inner corner (3,3,1) and the outer corner (4,4,0), direction (1,1,-1), leaves
+  // the inner box's cone x <= 3, y <= 3, z >= 1 (in front of its faces x+, y+, z-) and meets the outer
+  // corner from inside, where it crosses the outer box's sheet: its free segment ends at both
+  // corners, a VV node landing at both. (Before the outer box was faced inward a line never landed
+  // behind a face, so this line was no node, and the extremity of lines sliding across the outer
+  // box's edges changed inside arcs: box_in_box and box_in_box_resting sampled wrong.)
+  auto count_hollow = [](const std::string& obj) { return build(obj)->skeleton->hollow_objects().size(); };
+  CHECK(count_hollow("mtllib std.mtl\n" + box_obj("alone", "light", {0, 0, 0}, {4, 4, 4})) == 0); // nothing inside
+  CHECK(count_hollow("mtllib std.mtl\n" + box_obj("room", "white", {0, 0, 0}, {4, 4, 4}, true) +
+                     box_obj("inner", "light", {1, 1, 1}, {3, 3, 3})) == 0); // a room already faces inward
+  CHECK(count_hollow("mtllib std.mtl\n" + box_obj("a", "white", {0, 0, 0}, {1, 1, 1}) +
+                     box_obj("b", "light", {2, 0, 0}, {3, 1, 1})) == 0); // side by side, neither inside
+  std::string obj = "mtllib std.mtl\n" + box_obj("outer", "white", {0, 0, 0}, {4, 4, 4}) +
+                    box_obj("inner", "light", {1, 1, 1}, {3, 3, 3});
+  auto b = build(obj);
+  const SkeletonScene& s = *b->skeleton;
+  REQUIRE(s.hollow_objects() == std::vector<int>{0});
+  for (std::size_t f = 0; f < s.faces().size(); ++f) {
+    const Polygon& poly = s.scene().polygons[f];
+    const SkeletonFace& face = s.faces()[f];
+    bool outer = poly.object == 0;
+    CHECK(face.reversed == outer);
+    CHECK(face.normal == (outer ? -poly.normal : poly.normal));
+    std::vector<int> order = poly.vertices;
+    if (outer) std::reverse(order.begin(), order.end());
+    CHECK(face.vertices == order);
+    if (outer) // the centre is in front of every wall, as in a room
+      CHECK(sgn(dot(face.normal, Point_3{2, 2, 2} - face.origin)) > 0);
+  }
+  REQUIRE(s.is_valid());
+  int v = -1, w = -1;
+  for (std::size_t i = 0; i < s.vertices().size(); ++i) {
+    if (s.vertices()[i].faces.empty()) continue;
+    if (s.point(static_cast<int>(i)) == Point_3{3, 3, 1}) v = static_cast<int>(i);
+    if (s.point(static_cast<int>(i)) == Point_3{4, 4, 0}) w = static_cast<int>(i);
+  }
+  REQUIRE(v >= 0);
+  REQUIRE(w >= 0);
+  CHECK(lands_from(s, w, true, Vector_3{-1, -1, 1})); // the span runs from the corner into the box
+  bool found = false;
+  for (const Node& n : b->nodes.nodes()) {
+    if (n.type != NodeType::VV || n.vertices != std::vector<int>{std::min(v, w), std::max(v, w)}) continue;
+    found = true;
+    CHECK(n.lo.at_generator);
+    CHECK(n.hi.at_generator);
+    std::set<int> ends{n.lo.polygon, n.hi.polygon};
+    CHECK(std::count_if(ends.begin(), ends.end(), [&](int q) { return q >= 0 && s.scene().polygons[static_cast<std::size_t>(q)].object == 0; }) == 1);
+    CHECK(std::count_if(ends.begin(), ends.end(), [&](int q) { return q >= 0 && s.scene().polygons[static_cast<std::size_t>(q)].object == 1; }) == 1);
+  }
+  CHECK(found);
+  require_clean_arcs(*b);
 }
 
 TEST_CASE("two furnished rooms: the enclosure pruning changes no node", "[skeleton][nodes]") {
@@ -908,16 +969,14 @@ TEST_CASE("arcs: per-pair and per-vertex trees are symmetric on the Cornell box"
 }
 
 TEST_CASE("arcs of every scene file: lines sampled inside each arc agree with it", "[skeleton][arcs][corpus]") {
-  // Known to disagree (a node missing inside some arcs, found by this test; issue 6 stays open on
-  // them): lines landing on the back of an outward closed box around the scene (box_in_box,
-  // box_in_box_resting). (The furnished room's chair back shares the seat's front edge; before
-  // fans were paired by object at that edge of four faces, lines ran through the chair.)
-  const std::set<std::string> known{"box_in_box.obj", "box_in_box_resting.obj"};
+  // (The furnished room's chair back shares the seat's front edge; before fans were paired by
+  // object at that edge of four faces, lines ran through the chair. Before closed boxes around the
+  // scene were faced inward, lines landing on their backs were no nodes: box_in_box, and
+  // box_in_box_resting, disagreed here.)
   std::size_t sampled = 0;
   std::vector<std::filesystem::path> files = corpus_obj_files();
   for (std::size_t i = 0; i < files.size(); i += sanitized_build ? 4 : 1) {
     const std::filesystem::path& obj = files[i];
-    if (known.count(obj.filename().string())) continue;
     if (sanitized_build && obj.filename() == "furnished_room.obj") continue; // minutes under ASan
     MtlResolver mtl = [dir = obj.parent_path()](const std::string& name) -> std::optional<std::string> {
       return slurp(dir / name);

@@ -53,6 +53,9 @@ struct SkeletonFace {
   Vector_3 normal;           ///< exact Newell normal
   Point_3 origin;            ///< a point of the plane (its first vertex)
   int axis = 2;              ///< dominant axis of the normal: dropping it projects one-to-one
+  /// Faced inward (a hollow shell's wall, SkeletonScene::hollow_objects): normal and vertex order
+  /// are the polygon's reversed. Vertex i is the polygon's n-1-i; side i is its side (2n-2-i) mod n.
+  bool reversed = false;
 };
 
 /// Axis-aligned double box, rounded outward (conservative).
@@ -94,16 +97,24 @@ public:
   double extent() const { return m_extent; }
   std::array<double, 3> centre() const { return m_centre; }
 
+  /// Objects the skeleton faces inward (sorted): closed convex outward objects holding another
+  /// object's vertex strictly inside (a scene built inside a closed box whose backs it sees). Their
+  /// faces() have the polygon's normal negated and its vertices reversed, so a line inside lands
+  /// on their walls as on a room's; the Scene's polygons are unchanged (light is still one-sided).
+  const std::vector<int>& hollow_objects() const { return m_hollow; }
+
   /// Invariants: edges sorted and unique, every face side names its edge, fans partition faces.
   bool is_valid(std::ostream* why = nullptr) const;
 
 private:
   struct Bvh;
+  void find_hollow();
   const Scene* m_scene = nullptr;
   std::vector<SkeletonVertex> m_vertices;
   std::vector<SkeletonEdge> m_edges;
   std::vector<SkeletonFace> m_faces;
   std::vector<std::vector<int>> m_in_plane;
+  std::vector<int> m_hollow;
   std::vector<internal::Double3> m_point_d, m_normal_d, m_origin_d;
   std::unique_ptr<Bvh> m_bvh;
   double m_extent = 1;
