@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -182,24 +184,31 @@ public:
     for (int i : from)
       for (const ArcSupport& a : SkeletonArcs::catalogue(m_s, m_plane_of, m_nodes[static_cast<std::size_t>(i)]))
         supports.insert(a);
-    for (const ArcSupport& a : supports) {
-      ++counts.supports[static_cast<std::size_t>(a.type)];
-      if (!parameterisable(m_s, a)) {
-        ++counts.degenerate_supports;
-        continue;
-      }
-      std::vector<int> on;
-      const std::vector<int>& pool = a.type == ArcType::EV || a.type == ArcType::Fv
-                                         ? m_by_vertex[static_cast<std::size_t>(a.vertex)]
-                                         : m_by_edge[static_cast<std::size_t>(a.edges[0])];
-      for (int i : pool)
-        if (satisfies(m_contacts[static_cast<std::size_t>(i)], a)) on.push_back(i);
-      if (a.type == ArcType::EEE)
-        regulus(a, on, arcs, counts);
-      else
-        pencil(a, on, arcs, counts);
-    }
+    for (const ArcSupport& a : supports) support_arcs(a, arcs, counts);
   }
+
+  /// The arcs of one support, appended to `arcs`.
+  void support_arcs(const ArcSupport& a, std::vector<Arc>& arcs, ArcCounts& counts) {
+    ++counts.supports[static_cast<std::size_t>(a.type)];
+    if (!parameterisable(m_s, a)) {
+      ++counts.degenerate_supports;
+      return;
+    }
+    std::vector<int> on;
+    const std::vector<int>& pool = a.type == ArcType::EV || a.type == ArcType::Fv
+                                       ? m_by_vertex[static_cast<std::size_t>(a.vertex)]
+                                       : m_by_edge[static_cast<std::size_t>(a.edges[0])];
+    for (int i : pool)
+      if (satisfies(m_contacts[static_cast<std::size_t>(i)], a)) on.push_back(i);
+    if (a.type == ArcType::EEE)
+      regulus(a, on, arcs, counts);
+    else
+      pencil(a, on, arcs, counts);
+  }
+
+  const std::vector<int>& plane_of() const { return m_plane_of; }
+  const SkeletonScene& skeleton_scene() const { return m_s; }
+  const Node& node(int i) const { return m_nodes[static_cast<std::size_t>(i)]; }
 
 private:
   const SkeletonEdge& edge(int e) const { return m_s.edges()[static_cast<std::size_t>(e)]; }
@@ -478,26 +487,67 @@ std::vector<int> SkeletonArcs::reached_polygons(const SkeletonScene& s, const st
   return near;
 }
 
-std::vector<Arc> SkeletonArcs::between(const SkeletonScene& scene, const SkeletonNodes& nodes, int p, int q) {
-  std::array<int, 2> want{std::min(p, q), std::max(p, q)};
-  std::vector<int> plane_of = face_planes(scene);
-  // Nodes that reach P or Q (a null end is reached from any node at infinity)
-  std::vector<int> from;
-  for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
-    const Node& n = nodes.nodes()[i];
-    std::vector<int> near = reached_polygons(scene, plane_of, n);
-    bool reach = false;
-    for (int x : want)
-      reach = reach || (x < 0 ? n.lo.polygon < 0 || n.hi.polygon < 0 : std::binary_search(near.begin(), near.end(), x));
-    if (reach) from.push_back(static_cast<int>(i));
+struct LazyArcs::State {
+  State(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates)
+      : builder(scene, nodes, SkeletonArcs::face_planes(scene), predicates), reaching(scene.faces().size()) {
+    for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
+      const Node& n = nodes.nodes()[i];
+      for (int f : SkeletonArcs::reached_polygons(scene, builder.plane_of(), n))
+        reaching[static_cast<std::size_t>(f)].push_back(static_cast<int>(i));
+      if (n.lo.polygon < 0 || n.hi.polygon < 0) null_reaching.push_back(static_cast<int>(i));
+    }
+    catalogues.resize(nodes.nodes().size());
   }
-  std::vector<Arc> arcs;
+  Builder builder;
+  std::vector<std::vector<int>> reaching; ///< per polygon: the nodes reaching it (sorted)
+  std::vector<int> null_reaching;         ///< nodes with an end at infinity
+  std::vector<std::optional<std::vector<ArcSupport>>> catalogues;
+  std::map<ArcSupport, std::vector<Arc>> traced;
+  std::size_t arcs = 0;
   ArcCounts counts;
-  if (!from.empty()) Builder(scene, nodes, plane_of).run(arcs, counts, from);
+};
+
+LazyArcs::LazyArcs(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates)
+    : m(std::make_unique<State>(scene, nodes, predicates)) {}
+LazyArcs::~LazyArcs() = default;
+LazyArcs::LazyArcs(LazyArcs&&) noexcept = default;
+LazyArcs& LazyArcs::operator=(LazyArcs&&) noexcept = default;
+
+std::vector<Arc> LazyArcs::between(int p, int q) {
+  std::array<int, 2> want{std::min(p, q), std::max(p, q)};
+  // Nodes that reach P or Q (a null end is reached from any node at infinity)
+  std::set<int> from;
+  for (int x : want) {
+    const std::vector<int>& r = x < 0 ? m->null_reaching : m->reaching[static_cast<std::size_t>(x)];
+    from.insert(r.begin(), r.end());
+  }
+  std::set<ArcSupport> supports;
+  for (int i : from) {
+    std::optional<std::vector<ArcSupport>>& c = m->catalogues[static_cast<std::size_t>(i)];
+    if (!c) c = SkeletonArcs::catalogue(m->builder.skeleton_scene(), m->builder.plane_of(), m->builder.node(i));
+    supports.insert(c->begin(), c->end());
+  }
   std::vector<Arc> out;
-  for (Arc& a : arcs)
-    if (a.extremities == want) out.push_back(std::move(a));
+  for (const ArcSupport& a : supports) {
+    auto it = m->traced.find(a);
+    if (it == m->traced.end()) {
+      std::vector<Arc> arcs;
+      m->builder.support_arcs(a, arcs, m->counts);
+      m->arcs += arcs.size();
+      it = m->traced.emplace(a, std::move(arcs)).first;
+    }
+    for (const Arc& arc : it->second)
+      if (arc.extremities == want) out.push_back(arc);
+  }
   return out;
+}
+
+std::size_t LazyArcs::supports_traced() const { return m->traced.size(); }
+std::size_t LazyArcs::arcs_traced() const { return m->arcs; }
+const ArcCounts& LazyArcs::counts() const { return m->counts; }
+
+std::vector<Arc> SkeletonArcs::between(const SkeletonScene& scene, const SkeletonNodes& nodes, int p, int q) {
+  return LazyArcs(scene, nodes).between(p, q);
 }
 
 SkeletonArcs SkeletonArcs::build(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates) {

@@ -1010,39 +1010,58 @@ TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[s
   std::vector<std::string> texts{two_triangles, triangle_over_square, cube_on_floor(), cornell_text()};
   for (const char* name : {"box_in_box_resting.obj", "boxes_touching_vertex.obj", "tetra_on_floor.obj"})
     texts.push_back(slurp(source_path(std::string("degenerate_scenes/") + name)));
+  using Key = std::tuple<ArcSupport, std::array<int, 2>, std::array<int, 2>>;
+  auto key = [](const Arc& a) { return std::make_tuple(a.support, a.nodes, a.extremities); };
+  auto sorted_keys = [&](const std::vector<Arc>& arcs) {
+    std::vector<Key> out;
+    for (const Arc& a : arcs) out.push_back(key(a));
+    std::sort(out.begin(), out.end());
+    return out;
+  };
   for (std::size_t k = 0; k < (sanitized_build ? 3 : texts.size()); ++k) {
     INFO("scene " << k);
     const MtlResolver& mtl = k == 3 ? scenes_mtl() : k > 3 ? degenerate_mtl() : standard_mtl();
     auto b = build(texts[k], {}, mtl);
     SkeletonArcs global = arcs_of(*b);
-    auto key = [](const Arc& a) { return std::make_tuple(a.support, a.nodes, a.extremities); };
+    LazyArcs lazy(*b->skeleton, b->nodes);
+    CHECK(lazy.supports_traced() == 0);
     std::size_t pairs = 0, arcs = 0;
     int polygons = static_cast<int>(b->skeleton->faces().size());
-    for (int p = 0; p < polygons; ++p)
-      for (int q = -1; q < polygons; ++q) {
-        // Every pair of the small scenes; on the larger ones the pairs of three polygons
-        if (q == p || (polygons > 8 && p > 1 && p != polygons - 1)) continue;
-        std::vector<std::tuple<ArcSupport, std::array<int, 2>, std::array<int, 2>>> want, got;
-        auto it = global.polygon_links(p).find(q);
-        if (it != global.polygon_links(p).end())
-          for (int a : it->second) want.push_back(key(global.arcs()[static_cast<std::size_t>(a)]));
-        for (const Arc& a : SkeletonArcs::between(*b->skeleton, b->nodes, p, q)) got.push_back(key(a));
+    // Every pair, null ones too: the lazy trees hold the global arcs, and every arc is in one pair
+    for (int p = -1; p < polygons; ++p)
+      for (int q = p; q < polygons; ++q) {
+        std::vector<Key> want;
+        const std::vector<int>* ids = nullptr;
+        if (p < 0 && q < 0) {
+          ids = &global.null_arcs();
+        } else {
+          auto it = global.polygon_links(q).find(p);
+          if (it != global.polygon_links(q).end()) ids = &it->second;
+        }
+        if (ids)
+          for (int a : *ids) want.push_back(key(global.arcs()[static_cast<std::size_t>(a)]));
         std::sort(want.begin(), want.end());
-        std::sort(got.begin(), got.end());
         INFO("pair " << p << ", " << q);
-        REQUIRE(got == want);
+        REQUIRE(sorted_keys(lazy.between(p, q)) == want);
+        REQUIRE(sorted_keys(lazy.between(q, p)) == want); // again, from the cache, either order
         pairs += !want.empty();
-        if (q < 0 || q > p) arcs += want.size();
+        arcs += want.size();
       }
-    // Null both ways
-    std::vector<std::tuple<ArcSupport, std::array<int, 2>, std::array<int, 2>>> want, got;
-    for (int a : global.null_arcs()) want.push_back(key(global.arcs()[static_cast<std::size_t>(a)]));
-    for (const Arc& a : SkeletonArcs::between(*b->skeleton, b->nodes, -1, -1)) got.push_back(key(a));
+    CHECK(arcs == global.arcs().size());
+    if (k >= 2) CHECK(pairs > 1);
+    // Each support traced once, however many pairs asked: no more than the global build examined
+    std::uint64_t examined = 0;
+    for (std::uint64_t n : global.counts().supports) examined += n;
+    CHECK(lazy.supports_traced() <= examined);
+    CHECK(lazy.arcs_traced() == global.arcs().size());
+    // The one-shot form, on one pair
+    int p = polygons - 1, q = 0;
+    std::vector<Key> want;
+    auto it = global.polygon_links(p).find(q);
+    if (it != global.polygon_links(p).end())
+      for (int a : it->second) want.push_back(key(global.arcs()[static_cast<std::size_t>(a)]));
     std::sort(want.begin(), want.end());
-    std::sort(got.begin(), got.end());
-    REQUIRE(got == want);
-    if (k >= 2) CHECK(pairs > 0);
-    if (polygons <= 8) CHECK(arcs + global.null_arcs().size() == global.arcs().size()); // every arc in one pair
+    CHECK(sorted_keys(SkeletonArcs::between(*b->skeleton, b->nodes, p, q)) == want);
   }
 }
 

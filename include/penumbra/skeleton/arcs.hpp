@@ -13,6 +13,7 @@
 #include <array>
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <ostream>
 #include <string_view>
 #include <vector>
@@ -108,7 +109,8 @@ public:
   /// Built lazily, for one pair: the arcs between polygons P and Q (-1: null), from the catalogues
   /// of the nodes that reach P or Q only (paper sec. 2.1: the solver asks for the transfers that
   /// matter). The same arcs as build()'s polygon_links(P) under Q, with the same end nodes, in
-  /// support order. Cost: the supports of those nodes, not of the whole scene.
+  /// support order. Cost: the shared state (LazyArcs) for one request, then the supports of those
+  /// nodes, not of the whole scene. For many pairs keep a LazyArcs.
   static std::vector<Arc> between(const SkeletonScene& scene, const SkeletonNodes& nodes, int p, int q);
   /// plane_of[f]: the smallest-index face in face f's plane. O(F^2) exact tests.
   static std::vector<int> face_planes(const SkeletonScene& scene);
@@ -124,6 +126,30 @@ private:
   std::vector<std::map<int, std::vector<int>>> m_polygon_links, m_vertex_links;
   std::vector<int> m_null_arcs, m_plane_of;
   double m_seconds = 0;
+};
+
+/// Arcs built lazily, pair by pair (paper sec. 2.1), with what every request shares built once: the
+/// face planes, each node's contacts, the nodes reaching each polygon; and each support's arcs
+/// traced once, on the first request that needs them, then kept (pairs share supports).
+class LazyArcs {
+public:
+  /// Cost: O(F^2) face planes and the contacts of every node; no support is traced.
+  LazyArcs(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates = Predicates::exact);
+  ~LazyArcs();
+  LazyArcs(LazyArcs&&) noexcept;
+  LazyArcs& operator=(LazyArcs&&) noexcept;
+
+  /// The arcs between polygons P and Q (-1: null), as SkeletonArcs::between(): the supports of the
+  /// nodes that reach P or Q, those not yet traced traced now.
+  std::vector<Arc> between(int p, int q);
+  /// Supports traced so far, and the arcs they hold (all pairs').
+  std::size_t supports_traced() const;
+  std::size_t arcs_traced() const;
+  const ArcCounts& counts() const;
+
+private:
+  struct State;
+  std::unique_ptr<State> m;
 };
 
 } // namespace penumbra
