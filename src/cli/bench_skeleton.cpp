@@ -232,7 +232,7 @@ int bench_skeleton(const BenchOptions& o) {
   plot.x_label = "rooms";
   plot.y_label = "heap bytes";
   PlotSeries node_series{"nodes", {}, {}, true}, link_series{"vertex links (EV arcs)", {}, {}, true},
-      arc_series{"global arcs and their trees", {}, {}, true};
+      arc_series{"arcs (pair trees)", {}, {}, true};
   for (const Row& r : rows) {
     arc_series.x.push_back(r.copies);
     arc_series.y.push_back(static_cast<double>(r.arc_bytes));

@@ -489,21 +489,38 @@ std::vector<int> SkeletonArcs::reached_polygons(const SkeletonScene& s, const st
 
 struct LazyArcs::State {
   State(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates)
-      : builder(scene, nodes, SkeletonArcs::face_planes(scene), predicates), reaching(scene.faces().size()) {
+      : builder(scene, nodes, SkeletonArcs::face_planes(scene), predicates), reaching(scene.faces().size() + 1),
+        ready(scene.faces().size() + 1, false) {
     for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
       const Node& n = nodes.nodes()[i];
       for (int f : SkeletonArcs::reached_polygons(scene, builder.plane_of(), n))
-        reaching[static_cast<std::size_t>(f)].push_back(static_cast<int>(i));
-      if (n.lo.polygon < 0 || n.hi.polygon < 0) null_reaching.push_back(static_cast<int>(i));
+        reaching[static_cast<std::size_t>(f) + 1].push_back(static_cast<int>(i));
+      if (n.lo.polygon < 0 || n.hi.polygon < 0) reaching[0].push_back(static_cast<int>(i));
     }
-    catalogues.resize(nodes.nodes().size());
   }
+
+  /// Trace every support of the catalogues of the nodes reaching polygon x (-1: null) not traced
+  /// yet, and file its arcs by pair. Afterwards every arc with x as an extremity is filed: an arc's
+  /// extremity is reached by one of its end nodes, whose catalogue holds the arc's support.
+  void make_ready(int x) {
+    std::size_t k = static_cast<std::size_t>(x + 1);
+    if (ready[k]) return;
+    for (int i : reaching[k])
+      for (const ArcSupport& a : SkeletonArcs::catalogue(builder.skeleton_scene(), builder.plane_of(), builder.node(i))) {
+        if (!traced.insert(a).second) continue;
+        std::size_t first = arcs.size();
+        builder.support_arcs(a, arcs, counts);
+        for (std::size_t id = first; id < arcs.size(); ++id) by_pair[arcs[id].extremities].push_back(static_cast<int>(id));
+      }
+    ready[k] = true;
+  }
+
   Builder builder;
-  std::vector<std::vector<int>> reaching; ///< per polygon: the nodes reaching it (sorted)
-  std::vector<int> null_reaching;         ///< nodes with an end at infinity
-  std::vector<std::optional<std::vector<ArcSupport>>> catalogues;
-  std::map<ArcSupport, std::vector<Arc>> traced;
-  std::size_t arcs = 0;
+  std::vector<std::vector<int>> reaching; ///< per polygon x at x + 1 (null at 0): the nodes reaching it
+  std::vector<bool> ready;                ///< per polygon x at x + 1: every arc ending on it is filed
+  std::set<ArcSupport> traced;
+  std::vector<Arc> arcs;
+  std::map<std::array<int, 2>, std::vector<int>> by_pair; ///< sorted extremities -> arcs
   ArcCounts counts;
 };
 
@@ -515,35 +532,17 @@ LazyArcs& LazyArcs::operator=(LazyArcs&&) noexcept = default;
 
 std::vector<Arc> LazyArcs::between(int p, int q) {
   std::array<int, 2> want{std::min(p, q), std::max(p, q)};
-  // Nodes that reach P or Q (a null end is reached from any node at infinity)
-  std::set<int> from;
-  for (int x : want) {
-    const std::vector<int>& r = x < 0 ? m->null_reaching : m->reaching[static_cast<std::size_t>(x)];
-    from.insert(r.begin(), r.end());
-  }
-  std::set<ArcSupport> supports;
-  for (int i : from) {
-    std::optional<std::vector<ArcSupport>>& c = m->catalogues[static_cast<std::size_t>(i)];
-    if (!c) c = SkeletonArcs::catalogue(m->builder.skeleton_scene(), m->builder.plane_of(), m->builder.node(i));
-    supports.insert(c->begin(), c->end());
-  }
+  m->make_ready(want[0]);
+  m->make_ready(want[1]);
   std::vector<Arc> out;
-  for (const ArcSupport& a : supports) {
-    auto it = m->traced.find(a);
-    if (it == m->traced.end()) {
-      std::vector<Arc> arcs;
-      m->builder.support_arcs(a, arcs, m->counts);
-      m->arcs += arcs.size();
-      it = m->traced.emplace(a, std::move(arcs)).first;
-    }
-    for (const Arc& arc : it->second)
-      if (arc.extremities == want) out.push_back(arc);
-  }
+  auto it = m->by_pair.find(want);
+  if (it != m->by_pair.end())
+    for (int id : it->second) out.push_back(m->arcs[static_cast<std::size_t>(id)]);
   return out;
 }
 
 std::size_t LazyArcs::supports_traced() const { return m->traced.size(); }
-std::size_t LazyArcs::arcs_traced() const { return m->arcs; }
+std::size_t LazyArcs::arcs_traced() const { return m->arcs.size(); }
 const ArcCounts& LazyArcs::counts() const { return m->counts; }
 
 std::vector<Arc> SkeletonArcs::between(const SkeletonScene& scene, const SkeletonNodes& nodes, int p, int q) {

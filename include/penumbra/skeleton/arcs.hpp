@@ -129,8 +129,8 @@ private:
 };
 
 /// Arcs built lazily, pair by pair (paper sec. 2.1), with what every request shares built once: the
-/// face planes, each node's contacts, the nodes reaching each polygon; and each support's arcs
-/// traced once, on the first request that needs them, then kept (pairs share supports).
+/// face planes, each node's contacts, the nodes reaching each polygon; each support traced once, on
+/// the first request that needs it, its arcs filed in a tree keyed by their pair of polygons.
 class LazyArcs {
 public:
   /// Cost: O(F^2) face planes and the contacts of every node; no support is traced.
@@ -139,8 +139,9 @@ public:
   LazyArcs(LazyArcs&&) noexcept;
   LazyArcs& operator=(LazyArcs&&) noexcept;
 
-  /// The arcs between polygons P and Q (-1: null), as SkeletonArcs::between(): the supports of the
-  /// nodes that reach P or Q, those not yet traced traced now.
+  /// The arcs between polygons P and Q (-1: null), as SkeletonArcs::between(). The first request
+  /// naming a polygon traces the supports of the nodes reaching it not yet traced and files their
+  /// arcs by pair; a pair whose polygons were both named before costs a tree lookup.
   std::vector<Arc> between(int p, int q);
   /// Supports traced so far, and the arcs they hold (all pairs').
   std::size_t supports_traced() const;
