@@ -389,7 +389,9 @@ void SkeletonScene::find_hollow() {
   std::map<int, std::vector<int>> faces_of;
   for (std::size_t f = 0; f < m_faces.size(); ++f) faces_of[scene.polygons[f].object].push_back(static_cast<int>(f));
   m_hollow.clear();
-  for (const auto& [object, fs] : faces_of) {
+  for (const auto& entry : faces_of) {
+    int object = entry.first;
+    const std::vector<int>& fs = entry.second; // a plain reference: lambdas below capture it (clang 14)
     bool closed = fs.size() >= 4;
     std::set<int> own;
     for (int f : fs) {
