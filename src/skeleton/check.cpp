@@ -170,25 +170,30 @@ std::vector<std::string> check_nodes_exact(const SkeletonScene& s, const Skeleto
       ts.push_back(dot(cross(a - p, u), du) / dot(du, du));
     }
     if (!on) continue;
+    // The span: the generators strictly inside the free segment (those at an end, where it lands
+    // or meets a contact, are found again as its ends). Where none is, for a face-plane node, the
+    // faces' extents on the line too, as the finder joined them (a vertex generator at an end of
+    // the free segment alone would be traced into the face it lands on); else all generators
+    auto inner = [&](const std::vector<QuadraticNumber>& all) {
+      std::vector<QuadraticNumber> in;
+      for (const QuadraticNumber& t : all)
+        if ((!n.lo.t || compare(t, *n.lo.t) > 0) && (!n.hi.t || compare(t, *n.hi.t) < 0)) in.push_back(t);
+      return in;
+    };
     TraceLine<QuadraticNumber> line{p, d};
-    if (ts.empty())
+    std::vector<QuadraticNumber> inside = inner(ts);
+    if (inside.empty() && !n.faces.empty()) {
       for (int f : n.faces)
         if (auto ext = in_plane_extent(s, f, line)) {
           ts.push_back(ext->first);
           ts.push_back(ext->second);
         }
+      inside = inner(ts);
+    }
     if (ts.empty()) {
       out.push_back(what + ": no generator to trace from");
       continue;
     }
-    // The span: the generators strictly inside the free segment (those at an end, where it lands
-    // or meets a contact, are found again as its ends), or all of them if none is
-    auto inner = [&](const QuadraticNumber& t) {
-      return (!n.lo.t || compare(t, *n.lo.t) > 0) && (!n.hi.t || compare(t, *n.hi.t) < 0);
-    };
-    std::vector<QuadraticNumber> inside;
-    for (const QuadraticNumber& t : ts)
-      if (inner(t)) inside.push_back(t);
     if (!inside.empty()) ts = inside;
     QuadraticNumber lo = ts[0], hi = ts[0];
     for (const QuadraticNumber& t : ts) {

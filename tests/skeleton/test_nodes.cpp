@@ -685,6 +685,28 @@ TEST_CASE("two furnished rooms: the enclosure pruning changes no node", "[skelet
   CHECK(b->nodes.counts().lines_traced < a->nodes.counts().lines_traced); // it does drop candidates
 }
 
+TEST_CASE("an FF node through a vertex where its line lands: the exact re-trace accepts it", "[skeleton][nodes][degenerate]") {
+  // A wheel x = 1.4 standing on the ground y = 0, and a roof whose plane meets the wheel's plane in
+  // the line through the wheel's ground vertex (1.4, 0, 1.5) with direction (0, 2, -3): the line
+  // rises from the ground at that vertex, through the wheel's face, to the roof. The node's free
+  // segment starts at its vertex generator, so a re-trace of that point alone is blocked by the
+  // ground: the checker must trace the span that joins the faces' extents, as the finder did.
+  const std::string obj = "mtllib std.mtl\no ground\nusemtl white\nv -30 0 30\nv 30 0 30\nv 30 0 -30\nv -30 0 -30\nf 1 2 3 4\n"
+                          "o wheel\nusemtl white\nv 1.4 0 1.5\nv 1.4 0.6 1.5\nv 1.4 0.6 1.3\nv 1.4 0 1.3\nf 5 6 7 8\n"
+                          "o roof\nusemtl light\nv 3 5 -6\nv -4 5 -6\nv -4 3 -3\nv 3 3 -3\nf 9 10 11 12\n";
+  auto b = build(obj);
+  std::size_t through_vertex = 0;
+  for (const Node& n : b->nodes.nodes()) {
+    if (n.type != NodeType::FF || n.vertices != std::vector<int>{4}) continue;
+    ++through_vertex;
+    CHECK(n.faces == std::vector<int>{1, 2});
+    CHECK((n.lo.at_generator || n.hi.at_generator)); // lands on the ground at the vertex
+  }
+  CHECK(through_vertex == 1);
+  CHECK(check_nodes(b->nodes).empty());
+  CHECK(check_nodes_exact(*b->skeleton, b->nodes).empty());
+}
+
 TEST_CASE("inexact predicates: every node the exact re-trace accepts is an exact node", "[skeleton][nodes][inexact]") {
   // Both modes build the same candidate lines exactly; only the traces differ. So a node of the
   // inexact finder whose line, traced again exactly, has the node's generators and extremities is
