@@ -23,6 +23,7 @@ add_executable(penumbra_tests
   io/test_reference_points.cpp
   cli/test_compare.cpp
   view/test_visible_region.cpp
+  view/test_view_update.cpp
   cli/test_cli.cpp
   cli/test_ff.cpp
   cli/test_solve.cpp

@@ -1,4 +1,4 @@
-// penumbra bench NAME [--json] [--out DIR] [--points N] [--seed S]: benchmarks that print a table,
+// penumbra bench NAME [--json] [--out DIR] [--points N] [--seed S] (NAME: ff, views, solve, mesh, skeleton): benchmarks that print a table,
 // write CSV (and an SVG plot) into DIR, and measure ratios within one run (machines are noisy).
 #include "bench.hpp"
 #include "commands.hpp"
@@ -9,20 +9,26 @@
 namespace penumbra::cli {
 
 void register_bench(CLI::App& app, Outcome& outcome) {
-  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, solve, mesh, skeleton (built); predicates (not built yet)");
+  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, views, solve, mesh, skeleton (built); predicates (not built yet)");
   static BenchOptions options;
   auto* opts = &options;
-  cmd->add_option("NAME", opts->name, "Benchmark name: ff, solve, mesh or skeleton")->required();
+  cmd->add_option("NAME", opts->name, "Benchmark name: ff, views, solve, mesh or skeleton")->required();
   cmd->add_flag("--json", opts->json, "Print the results as JSON instead of a table");
   cmd->add_option("--out", opts->out, "Folder for the CSV files and plots")->capture_default_str();
-  cmd->add_option("--points", opts->points, "Receiver points")->check(CLI::Range(1, 1000000))->capture_default_str();
+  auto* points = cmd->add_option("--points", opts->points, "Receiver points (bench views: per source, default 1000)")
+                     ->check(CLI::Range(1, 1000000))
+                     ->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the point and ray sampling")->capture_default_str();
   cmd->add_option("--scene", opts->scene, "Scene (default: the Cornell box)")->capture_default_str();
   cmd->add_option("--copies", opts->copies, "bench skeleton: furnished rooms, comma-separated counts")->capture_default_str();
-  cmd->callback([&outcome, opts] {
+  cmd->callback([&outcome, opts, points] {
     if (opts->name == "ff") {
       std::filesystem::create_directories(opts->out);
       outcome.code = bench_ff(*opts);
+    } else if (opts->name == "views") {
+      std::filesystem::create_directories(opts->out);
+      if (points->count() == 0) opts->points = 1000;
+      outcome.code = bench_views(*opts);
     } else if (opts->name == "solve") {
       std::filesystem::create_directories(opts->out);
       outcome.code = bench_solve(*opts);
@@ -35,7 +41,7 @@ void register_bench(CLI::App& app, Outcome& outcome) {
     } else if (opts->name == "predicates") {
       outcome.code = not_built(("bench " + opts->name).c_str(), "its module has not landed yet");
     } else {
-      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, solve, mesh, skeleton; later predicates)\n";
+      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, views, solve, mesh, skeleton; later predicates)\n";
       outcome.code = bad_input;
     }
   });

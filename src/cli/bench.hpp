@@ -21,6 +21,10 @@ struct BenchOptions {
 /// view) against jittered shadow rays, and double against MPFR. Returns an exit code.
 int bench_ff(const BenchOptions& options);
 
+/// The solver's view updates (paper sec. 5.3): the view from a complete blocker list against the
+/// Boolean reference, the skeleton point view and shadow rays; the stored form factor. Returns an exit code.
+int bench_views(const BenchOptions& options);
+
 /// The hsa91 solve of the scene (default: the Cornell box) with and without exact shaft culling:
 /// time, links, elements, rays, peak memory. Returns an exit code.
 int bench_solve(const BenchOptions& options);

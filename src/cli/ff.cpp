@@ -1,4 +1,5 @@
 // penumbra ff SCENE --source I (--at X,Y,Z --normal NX,NY,NZ | --points FILE.csv) [--method M]
+//             (M: exact, skeleton, unoccluded, update, rays:N)
 //             [--precision double|mpfr:BITS] [--seed S]
 // One JSON object per query point, one line each (DESIGN.md sec. 5).
 #include "commands.hpp"
@@ -51,7 +52,8 @@ nlohmann::ordered_json describe(const FfOptions& o, const ReceiverPoint& at, con
   if (!r.value.text.empty() && o.precision != "double") j["ff_digits"] = r.value.text;
   if (o.precision != "double") j["difference_from_double"] = r.value.difference_from_double;
   j["clipped_by_receiver_plane"] = r.value.clipped;
-  if (method.kind == FormFactorMethod::Kind::exact || method.kind == FormFactorMethod::Kind::skeleton) {
+  if (method.kind == FormFactorMethod::Kind::exact || method.kind == FormFactorMethod::Kind::skeleton ||
+      method.kind == FormFactorMethod::Kind::update) {
     j["region_vertices"] = r.region_vertices;
     j["vertex_kinds"] = {{"source_vertex", r.vertex_kinds[0]},
                          {"blocker_vertex", r.vertex_kinds[1]},
@@ -59,6 +61,7 @@ nlohmann::ordered_json describe(const FfOptions& o, const ReceiverPoint& at, con
                          {"degenerate", r.vertex_kinds[3]}};
     j["blockers"] = r.blockers;
     if (method.kind == FormFactorMethod::Kind::skeleton) j["arcs"] = r.arcs;
+    if (method.kind == FormFactorMethod::Kind::update) j["blocker_list"] = r.blocker_list;
   }
   nlohmann::ordered_json tags = nlohmann::ordered_json::object();
   for (Degeneracy d : DegeneracyCounts::all())
@@ -70,11 +73,13 @@ nlohmann::ordered_json describe(const FfOptions& o, const ReceiverPoint& at, con
 int run_ff(const FfOptions& o) {
   // Check the options before loading anything
   std::optional<FormFactorMethod> method = FormFactorMethod::parse(o.method);
-  if (!method) bad_option("--method", "'" + o.method + "' is not one of exact, skeleton, unoccluded, rays:N (N in 1..10^8)");
+  if (!method) bad_option("--method", "'" + o.method + "' is not one of exact, skeleton, unoccluded, update, rays:N (N in 1..10^8)");
   std::optional<Precision> precision = parse_precision(o.precision);
   if (!precision) bad_option("--precision", "'" + o.precision + "' is not double or mpfr:BITS (BITS in 16..100000)");
   if (!precision->is_double() && method->kind == FormFactorMethod::Kind::rays)
     bad_option("--precision", "the ray estimate is evaluated in double only");
+  if (!precision->is_double() && method->kind == FormFactorMethod::Kind::update)
+    bad_option("--precision", "the update method's stored contour is evaluated in double only");
   bool single = !o.at.empty() || !o.normal.empty();
   if (single == !o.points.empty()) bad_option("--at", "give either --at and --normal, or --points FILE.csv");
 
@@ -117,7 +122,7 @@ void register_ff(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--at", opts->at, "X,Y,Z of the receiving point (exact decimals)");
   cmd->add_option("--normal", opts->normal, "NX,NY,NZ of the receiving point's normal (need not be unit)");
   cmd->add_option("--points", opts->points, "CSV file of x,y,z,nx,ny,nz rows");
-  cmd->add_option("--method", opts->method, "exact, skeleton, unoccluded or rays:N")->capture_default_str();
+  cmd->add_option("--method", opts->method, "exact, skeleton, unoccluded, update or rays:N")->capture_default_str();
   cmd->add_option("--precision", opts->precision, "double or mpfr:BITS")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the ray estimator")->capture_default_str();
   cmd->add_flag("--two-sided", opts->two_sided, two_sided_help);

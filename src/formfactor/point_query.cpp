@@ -1,6 +1,10 @@
 #include "penumbra/formfactor/point_query.hpp"
 
+#include "penumbra/exact/polygon_2.hpp"
+#include "penumbra/exact/predicates.hpp"
+#include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
+#include "penumbra/view/shaft.hpp"
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/skeleton/point_view.hpp"
@@ -17,6 +21,7 @@ std::optional<FormFactorMethod> FormFactorMethod::parse(std::string_view text) {
   if (text == "exact") return FormFactorMethod{Kind::exact, 0};
   if (text == "skeleton") return FormFactorMethod{Kind::skeleton, 0};
   if (text == "unoccluded") return FormFactorMethod{Kind::unoccluded, 0};
+  if (text == "update") return FormFactorMethod{Kind::update, 0};
   constexpr std::string_view prefix = "rays:";
   if (text.substr(0, prefix.size()) != prefix) return std::nullopt;
   std::string_view digits = text.substr(prefix.size());
@@ -31,6 +36,7 @@ std::string FormFactorMethod::name() const {
   case Kind::exact: return "exact";
   case Kind::skeleton: return "skeleton";
   case Kind::unoccluded: return "unoccluded";
+  case Kind::update: return "update";
   case Kind::rays: return "rays:" + std::to_string(rays);
   }
   return "?";
@@ -77,6 +83,92 @@ std::vector<VisibleRegion> FormFactorQueries::regions(int source_number, const P
   return out;
 }
 
+std::vector<int> FormFactorQueries::polygons_containing(const Point_3& p) const {
+  std::vector<int> out;
+  for (std::size_t i = 0; i < m_scene->polygons.size(); ++i) {
+    const Polygon& poly = m_scene->polygons[i];
+    std::vector<Point_3> pts = m_scene->points_of(poly);
+    if (sgn(dot(poly.normal, p - pts[0])) != 0) continue;
+    int axis = dominant_axis(poly.normal);
+    std::vector<Point_2> flat;
+    for (const Point_3& v : pts) flat.push_back(project(v, axis, false));
+    if (bounded_side(flat, project(p, axis, false)) != BoundedSide::outside) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+std::vector<UpdatedView> FormFactorQueries::updated_regions(int source_number, const Point_3& p, int receiver) const {
+  if (!m_shafts) m_shafts = std::make_unique<ShaftCuller>(*m_scene);
+  Element receiver_element =
+      receiver >= 0 ? Element::whole(*m_scene, receiver) : Element::point(p);
+  std::vector<UpdatedView> out;
+  for (int part : parts_of(source_number)) {
+    Element source = Element::whole(*m_scene, part);
+    if (receiver < 0) { // p alone: its own list, not kept
+      std::vector<int> list = m_shafts->blocker_list(source, receiver_element);
+      out.push_back({m_viewer.visible_region(source, p, list), list});
+      continue;
+    }
+    auto [it, fresh] = m_lists.try_emplace({part, receiver});
+    if (fresh) it->second = m_shafts->blocker_list(source, receiver_element);
+    out.push_back({m_viewer.visible_region(source, p, it->second), it->second});
+  }
+  return out;
+}
+
+StoredContour store_contour(const VisibleRegion& view) {
+  std::vector<std::vector<Vec3>> loops;
+  for (const std::vector<RegionVertex>& loop : view.loops) {
+    std::vector<Vec3> r;
+    for (const RegionVertex& v : loop) {
+      Vector_3 d = v.point - view.viewpoint; // exact, rounded once
+      r.push_back({to_real(d.x), to_real(d.y), to_real(d.z)});
+    }
+    loops.push_back(std::move(r));
+  }
+  return StoredContour(std::move(loops), !view.loops.empty());
+}
+
+namespace {
+
+/// The update method's value and counts: each part's view from its complete blocker list, its
+/// contour stored in double, the sum; position and tags decided exactly.
+void evaluate_update(const FormFactorQueries& q, const Scene& scene, int source_number, const ReceiverPoint& at,
+                     PointFormFactor& out) {
+  std::vector<int> holders = q.polygons_containing(at.p);
+  Vec3 n{to_real(at.n.x), to_real(at.n.y), to_real(at.n.z)};
+  out.value.position = PointPosition::behind;
+  for (const UpdatedView& u : q.updated_regions(source_number, at.p, holders.empty() ? -1 : holders[0])) {
+    const VisibleRegion& view = u.region;
+    out.blocker_list += u.blocker_list.size();
+    out.blockers += view.blockers;
+    out.region_vertices += view.vertex_count();
+    std::array<int, 4> kinds = view.kind_counts();
+    for (std::size_t i = 0; i < kinds.size(); ++i) out.vertex_kinds[i] += kinds[i];
+    for (Degeneracy d : DegeneracyCounts::all()) out.degeneracies.add(d, view.degeneracies()[d]);
+    const Polygon& poly = scene.polygons[static_cast<std::size_t>(view.source)];
+    int side = sgn(dot(poly.normal, at.p - scene.vertices[static_cast<std::size_t>(poly.vertices[0])]));
+    if (side > 0) out.value.position = PointPosition::in_front;
+    else if (side == 0 && out.value.position != PointPosition::in_front) {
+      out.value.position = PointPosition::in_plane;
+      out.value.tags.add(Degeneracy::point_on_source_plane);
+    }
+    for (const std::vector<RegionVertex>& loop : view.loops)
+      for (const RegionVertex& v : loop) {
+        int s = sgn(dot(at.n, v.point - at.p));
+        if (s == 0) out.value.tags.add(Degeneracy::grazing);
+        out.value.clipped = out.value.clipped || s < 0;
+      }
+    out.value.value += store_contour(view).form_factor(n);
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", out.value.value);
+  out.value.text = buf;
+  out.value.tags.count_into(out.degeneracies);
+}
+
+} // namespace
+
 PointFormFactor FormFactorQueries::evaluate(int source_number, const ReceiverPoint& at, const FormFactorMethod& method,
                                             Precision precision, std::uint64_t seed) const {
   std::vector<int> parts = parts_of(source_number);
@@ -85,7 +177,10 @@ PointFormFactor FormFactorQueries::evaluate(int source_number, const ReceiverPoi
 
   PointFormFactor out;
   auto start = std::chrono::steady_clock::now();
-  if (method.kind == FormFactorMethod::Kind::rays) {
+  if (method.kind == FormFactorMethod::Kind::update) {
+    if (!precision.is_double()) throw std::invalid_argument("the update method evaluates in double only");
+    evaluate_update(*this, *m_scene, source_number, at, out);
+  } else if (method.kind == FormFactorMethod::Kind::rays) {
     // Shadow rays, summed over the source's parts
     if (!m_rays) m_rays = std::make_unique<RayCaster>(*m_scene);
     for (std::size_t k = 0; k < parts.size(); ++k) {

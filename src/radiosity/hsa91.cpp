@@ -2,7 +2,7 @@
 
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
-#include "penumbra/radiosity/shaft.hpp"
+#include "penumbra/view/shaft.hpp"
 #include "penumbra/scene/internal/polygon_split.hpp"
 
 #include <algorithm>

@@ -6,6 +6,8 @@
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/view/internal/box_tree.hpp"
 
+#include <span>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -201,100 +203,213 @@ ViewpointSide ExactViewer::side(int source, const Point_3& p) const {
   return sign > 0 ? ViewpointSide::in_front : sign == 0 ? ViewpointSide::in_plane : ViewpointSide::behind;
 }
 
-VisibleRegion ExactViewer::visible_region(int source, const Point_3& p) const {
-  const Scene& sc = scene();
-  if (source < 0 || static_cast<std::size_t>(source) >= sc.polygons.size())
-    throw std::out_of_range("visible_region: no polygon " + std::to_string(source));
-  VisibleRegion region;
-  region.source = source;
-  region.viewpoint = p;
-  if (side(source, p) != ViewpointSide::in_front) return region;
+namespace {
 
-  const Polygon& src = sc.polygons[static_cast<std::size_t>(source)];
-  const std::vector<Point_3>& s3 = m_impl->polygons[static_cast<std::size_t>(source)].points;
-  PlaneFrame frame(src.normal, s3[0]);
-  HalfSpace source_side{src.normal, s3[0]}; // δ(X) >= 0: on p's side of the source plane
-  Rational h = source_side.value(p);
+/// The pyramid (p, source element): planes through p and each edge of the source's convex hull,
+/// and the source's half-space; with the central projection from p onto the source's plane.
+struct Pyramid {
+  Point_3 p;
+  PlaneFrame frame;
+  HalfSpace source_side; ///< δ(X) >= 0: on p's side of the source plane
+  Rational h;            ///< δ(p) > 0
+  std::vector<HalfSpace> planes;
+  std::vector<Point_2> s2; ///< the source element's points in the frame
 
-  // Bound the pyramid (p, source): planes through p and each edge of the source's convex hull
-  std::vector<Point_2> s2;
-  for (const Point_3& v : s3) s2.push_back(frame.to_2d(v));
-  std::vector<Point_2> hull2 = convex_hull(s2);
-  std::vector<Point_3> hull3;
-  for (const Point_2& q : hull2) hull3.push_back(frame.to_3d(q));
-  Vector_3 centroid_offset{0, 0, 0};
-  for (const Point_3& v : hull3) centroid_offset = centroid_offset + (v - p);
-  std::vector<HalfSpace> pyramid;
-  for (std::size_t i = 0; i < hull3.size(); ++i) {
-    Vector_3 m = cross(hull3[i] - p, hull3[(i + 1) % hull3.size()] - p);
-    if (sgn(dot(m, centroid_offset)) < 0) m = -m;
-    pyramid.push_back({m, p});
+  Pyramid(const Vector_3& normal, const std::vector<Point_3>& s3, const Point_3& viewpoint)
+      : p(viewpoint), frame(normal, s3[0]), source_side{normal, s3[0]}, h(source_side.value(viewpoint)) {
+    for (const Point_3& v : s3) s2.push_back(frame.to_2d(v));
+    std::vector<Point_3> hull3;
+    for (const Point_2& q : convex_hull(s2)) hull3.push_back(frame.to_3d(q));
+    Vector_3 centroid_offset{0, 0, 0};
+    for (const Point_3& v : hull3) centroid_offset = centroid_offset + (v - p);
+    for (std::size_t i = 0; i < hull3.size(); ++i) {
+      Vector_3 m = cross(hull3[i] - p, hull3[(i + 1) % hull3.size()] - p);
+      if (sgn(dot(m, centroid_offset)) < 0) m = -m;
+      planes.push_back({m, p});
+    }
+    planes.push_back(source_side);
   }
-  pyramid.push_back(source_side);
-
-  // Central projection from p onto the source's plane: X' = p + (X - p) h / (h - δ(X))
-  auto project_from_p = [&](const Point_3& x) -> Point_2 {
+  /// X' = p + (X - p) h / (h - δ(X)), in the source's 2D frame
+  Point_2 project(const Point_3& x) const {
     Rational t = h / (h - source_side.value(x));
     return frame.to_2d(p + t * (x - p));
-  };
+  }
+  bool contains(const Point_3& v) const {
+    return std::all_of(planes.begin(), planes.end(), [&](const HalfSpace& hs) { return sgn(hs.value(v)) >= 0; });
+  }
+};
 
-  // Clip the candidates' triangles to the pyramid and project them
-  std::vector<Point_3> box_points = s3;
-  box_points.push_back(p);
-  std::vector<int> candidates = m_impl->tree.query(internal::Box3::around(box_points));
+/// Clip polygon b's triangles to the pyramid and project them as cutters; keep its projected
+/// vertices and edges for tagging. False if it removes nothing: seen edge-on from p, coplanar with
+/// the source or behind it (it meets open sight lines at most at their ends), or outside.
+bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const PreparedPolygon& prep,
+                     std::vector<std::vector<Point_2>>& cutters, std::vector<ProjectedBlocker>& blockers) {
+  HalfSpace bplane{normal, prep.points[0]};
+  if (sgn(bplane.value(pyr.p)) == 0) return false;
+  bool any_positive = false, any_negative = false;
+  for (const Point_3& v : prep.points) {
+    int sg = sgn(pyr.source_side.value(v));
+    any_positive |= sg > 0;
+    any_negative |= sg < 0;
+  }
+  if (!any_positive) return false;
+  std::size_t before = cutters.size();
+  for (const std::array<int, 3>& t : prep.triangles) {
+    std::vector<Point_3> piece{prep.points[static_cast<std::size_t>(t[0])], prep.points[static_cast<std::size_t>(t[1])],
+                               prep.points[static_cast<std::size_t>(t[2])]};
+    for (const HalfSpace& hs : pyr.planes) {
+      piece = clip(piece, hs);
+      if (piece.size() < 3) break;
+    }
+    if (piece.size() < 3) continue;
+    std::vector<Point_2> flat;
+    for (const Point_3& x : piece) flat.push_back(pyr.project(x));
+    flat = simplify_convex(std::move(flat));
+    if (flat.size() >= 3) cutters.push_back(std::move(flat));
+  }
+  if (cutters.size() == before) return false;
+
+  ProjectedBlocker pb;
+  pb.polygon = b;
+  pb.crosses_source_plane = any_negative;
+  std::size_t nv = prep.points.size();
+  for (std::size_t i = 0; i < nv; ++i) {
+    const Point_3& v = prep.points[i];
+    pb.vertices.push_back(pyr.contains(v) ? std::optional<Point_2>(pyr.project(v)) : std::nullopt);
+    const Point_3& w = prep.points[(i + 1) % nv];
+    std::optional<std::pair<Rational, Rational>> kept = clip_segment(v, w, pyr.planes);
+    if (kept) {
+      Point_3 a = v + kept->first * (w - v), c = v + kept->second * (w - v);
+      pb.edges.push_back(std::make_pair(pyr.project(a), pyr.project(c)));
+    } else {
+      pb.edges.push_back(std::nullopt);
+    }
+  }
+  blockers.push_back(std::move(pb));
+  return true;
+}
+
+/// The region vertex at q, tagged with the elements whose lines through p meet there.
+RegionVertex tag_vertex(const Point_2& q, const Pyramid& pyr, int source, const std::vector<Point_3>& s3,
+                        const std::vector<ProjectedBlocker>& blockers, const std::vector<PreparedPolygon>& polygons,
+                        const Scene& sc) {
+  const std::vector<Point_2>& s2 = pyr.s2;
+  RegionVertex rv;
+  rv.point = pyr.frame.to_3d(q);
+  std::set<Point_3, LessXYZ> vertex_positions;
+  std::set<std::pair<Point_3, Point_3>, LessEdge> edge_lines; // distinct edges, as 3D segments
+  int plane_lines = 0;
+  auto by_3d = [](const std::vector<Point_3>& pts, std::size_t i) { return pts[i % pts.size()]; };
+  std::size_t ns = s2.size();
+  for (std::size_t i = 0; i < ns; ++i) {
+    if (s2[i] == q) {
+      rv.generators.push_back({ViewGenerator::Kind::source_vertex, source, static_cast<int>(i)});
+      vertex_positions.insert(s3[i]);
+    } else if (s2[(i + 1) % ns] != q && on_closed_segment(q, s2[i], s2[(i + 1) % ns])) {
+      rv.generators.push_back({ViewGenerator::Kind::source_edge, source, static_cast<int>(i)});
+      edge_lines.insert(edge_key(s3[i], by_3d(s3, i + 1)));
+    }
+  }
+  for (const ProjectedBlocker& pb : blockers) {
+    const std::vector<Point_3>& b3 = polygons[static_cast<std::size_t>(pb.polygon)].points;
+    std::size_t nb = b3.size();
+    for (std::size_t i = 0; i < nb; ++i) {
+      if (pb.vertices[i] && *pb.vertices[i] == q) {
+        rv.generators.push_back({ViewGenerator::Kind::blocker_vertex, pb.polygon, static_cast<int>(i)});
+        vertex_positions.insert(b3[i]);
+      }
+    }
+    for (std::size_t i = 0; i < nb; ++i) {
+      if (!pb.edges[i]) continue;
+      const std::optional<Point_2>& e0 = pb.vertices[i];
+      const std::optional<Point_2>& e1 = pb.vertices[(i + 1) % nb];
+      if ((e0 && *e0 == q) || (e1 && *e1 == q)) continue; // the edge's own endpoint
+      if (!on_closed_segment(q, pb.edges[i]->first, pb.edges[i]->second)) continue;
+      rv.generators.push_back({ViewGenerator::Kind::blocker_edge, pb.polygon, static_cast<int>(i)});
+      edge_lines.insert(edge_key(b3[i], by_3d(b3, i + 1)));
+    }
+    if (pb.crosses_source_plane) {
+      const Polygon& bp = sc.polygons[static_cast<std::size_t>(pb.polygon)];
+      if (sgn(dot(bp.normal, rv.point - b3[0])) == 0) {
+        rv.generators.push_back({ViewGenerator::Kind::blocker_plane, pb.polygon, 0});
+        ++plane_lines;
+      }
+    }
+  }
+  // An edge shared with a vertex already counted (a blocker's edge ending at a source vertex) is
+  // the same sight line: drop edges through a counted vertex
+  std::erase_if(edge_lines, [&](const std::pair<Point_3, Point_3>& e) {
+    return vertex_positions.count(e.first) > 0 || vertex_positions.count(e.second) > 0;
+  });
+  std::size_t nvtx = vertex_positions.size(), nedge = edge_lines.size() + static_cast<std::size_t>(plane_lines);
+  classify_region_vertex(rv, nvtx, nedge, plane_lines);
+  return rv;
+}
+
+} // namespace
+
+VisibleRegion ExactViewer::visible_region(int source, const Point_3& p) const {
+  if (source < 0 || static_cast<std::size_t>(source) >= scene().polygons.size())
+    throw std::out_of_range("visible_region: no polygon " + std::to_string(source));
+  return view(Element{source, m_impl->polygons[static_cast<std::size_t>(source)].points}, p, std::nullopt);
+}
+
+VisibleRegion ExactViewer::visible_region(const Element& source, const Point_3& p) const {
+  return view(source, p, std::nullopt);
+}
+
+VisibleRegion ExactViewer::visible_region(const Element& source, const Point_3& p, std::span<const int> blockers) const {
+  return view(source, p, blockers);
+}
+
+VisibleRegion ExactViewer::view(const Element& source, const Point_3& p, std::optional<std::span<const int>> list) const {
+  const Scene& sc = scene();
+  if (source.polygon < 0 || static_cast<std::size_t>(source.polygon) >= sc.polygons.size())
+    throw std::out_of_range("visible_region: no polygon " + std::to_string(source.polygon));
+  if (source.points.size() < 3) throw std::invalid_argument("visible_region: a source element needs 3 points");
+  VisibleRegion region;
+  region.source = source.polygon;
+  region.viewpoint = p;
+  if (side(source.polygon, p) != ViewpointSide::in_front) return region;
+  if (list && list->empty()) { // the unoccluded fast path: the element itself, no geometry
+    region.unoccluded = true;
+    std::vector<RegionVertex> loop;
+    for (std::size_t i = 0; i < source.points.size(); ++i) {
+      RegionVertex rv;
+      rv.point = source.points[i];
+      rv.generators.push_back({ViewGenerator::Kind::source_vertex, source.polygon, static_cast<int>(i)});
+      classify_region_vertex(rv, 1, 0, 0);
+      loop.push_back(std::move(rv));
+    }
+    region.loops.push_back(std::move(loop));
+    return region;
+  }
+
+  // The pyramid (p, source element), then the blockers' projections inside it
+  const Polygon& src = sc.polygons[static_cast<std::size_t>(source.polygon)];
+  const std::vector<Point_3>& s3 = source.points;
+  Pyramid pyr(src.normal, s3, p);
+  const std::vector<Point_2>& s2 = pyr.s2;
+  std::vector<int> candidates;
+  if (list) {
+    candidates.assign(list->begin(), list->end());
+  } else {
+    std::vector<Point_3> box_points = s3;
+    box_points.push_back(p);
+    candidates = m_impl->tree.query(internal::Box3::around(box_points));
+  }
   std::vector<std::vector<Point_2>> cutters;
   std::vector<ProjectedBlocker> blockers;
   for (int b : candidates) {
-    if (b == source) continue;
+    if (b == source.polygon) continue;
     ++region.candidates;
-    const Polygon& bp = sc.polygons[static_cast<std::size_t>(b)];
-    const PreparedPolygon& prep = m_impl->polygons[static_cast<std::size_t>(b)];
-    HalfSpace bplane{bp.normal, prep.points[0]};
-    if (sgn(bplane.value(p)) == 0) continue; // seen edge-on from p: no area
-    bool any_positive = false, any_negative = false;
-    for (const Point_3& v : prep.points) {
-      int sg = sgn(source_side.value(v));
-      any_positive |= sg > 0;
-      any_negative |= sg < 0;
+    if (project_blocker(pyr, b, sc.polygons.at(static_cast<std::size_t>(b)).normal,
+                        m_impl->polygons[static_cast<std::size_t>(b)], cutters, blockers)) {
+      ++region.blockers;
+      region.blocker_polygons.push_back(b);
     }
-    if (!any_positive) continue; // coplanar with the source, or behind it: blocks no open sight line
-    std::size_t before = cutters.size();
-    for (const std::array<int, 3>& t : prep.triangles) {
-      std::vector<Point_3> piece{prep.points[static_cast<std::size_t>(t[0])], prep.points[static_cast<std::size_t>(t[1])],
-                                 prep.points[static_cast<std::size_t>(t[2])]};
-      for (const HalfSpace& hs : pyramid) {
-        piece = clip(piece, hs);
-        if (piece.size() < 3) break;
-      }
-      if (piece.size() < 3) continue;
-      std::vector<Point_2> flat;
-      for (const Point_3& x : piece) flat.push_back(project_from_p(x));
-      flat = simplify_convex(std::move(flat));
-      if (flat.size() >= 3) cutters.push_back(std::move(flat));
-    }
-    if (cutters.size() == before) continue;
-    ++region.blockers;
-
-    // Keep its projected vertices and edges for tagging
-    ProjectedBlocker pb;
-    pb.polygon = b;
-    pb.crosses_source_plane = any_negative;
-    std::size_t nv = prep.points.size();
-    for (std::size_t i = 0; i < nv; ++i) {
-      const Point_3& v = prep.points[i];
-      bool inside = std::all_of(pyramid.begin(), pyramid.end(), [&](const HalfSpace& hs) { return sgn(hs.value(v)) >= 0; });
-      pb.vertices.push_back(inside ? std::optional<Point_2>(project_from_p(v)) : std::nullopt);
-      const Point_3& w = prep.points[(i + 1) % nv];
-      std::optional<std::pair<Rational, Rational>> kept = clip_segment(v, w, pyramid);
-      if (kept) {
-        Point_3 a = v + kept->first * (w - v), c = v + kept->second * (w - v);
-        pb.edges.push_back(std::make_pair(project_from_p(a), project_from_p(c)));
-      } else {
-        pb.edges.push_back(std::nullopt);
-      }
-    }
-    blockers.push_back(std::move(pb));
   }
+  std::sort(region.blocker_polygons.begin(), region.blocker_polygons.end());
 
   // Subtract the union of the projections from the source
   std::vector<std::vector<Point_2>> loops2;
@@ -309,61 +424,9 @@ VisibleRegion ExactViewer::visible_region(int source, const Point_3& p) const {
     }
   }
 
-  // Tag every region vertex with the elements whose lines through p meet there
-  std::size_t ns = s2.size();
   for (const std::vector<Point_2>& loop2 : loops2) {
     std::vector<RegionVertex> loop;
-    for (const Point_2& q : loop2) {
-      RegionVertex rv;
-      rv.point = frame.to_3d(q);
-      std::set<Point_3, LessXYZ> vertex_positions;
-      std::set<std::pair<Point_3, Point_3>, LessEdge> edge_lines; // distinct edges, as 3D segments
-      int plane_lines = 0;
-      auto by_3d = [](const std::vector<Point_3>& pts, std::size_t i) { return pts[i % pts.size()]; };
-      for (std::size_t i = 0; i < ns; ++i) {
-        if (s2[i] == q) {
-          rv.generators.push_back({ViewGenerator::Kind::source_vertex, source, static_cast<int>(i)});
-          vertex_positions.insert(s3[i]);
-        } else if (s2[(i + 1) % ns] != q && on_closed_segment(q, s2[i], s2[(i + 1) % ns])) {
-          rv.generators.push_back({ViewGenerator::Kind::source_edge, source, static_cast<int>(i)});
-          edge_lines.insert(edge_key(s3[i], by_3d(s3, i + 1)));
-        }
-      }
-      for (const ProjectedBlocker& pb : blockers) {
-        const std::vector<Point_3>& b3 = m_impl->polygons[static_cast<std::size_t>(pb.polygon)].points;
-        std::size_t nb = b3.size();
-        for (std::size_t i = 0; i < nb; ++i) {
-          if (pb.vertices[i] && *pb.vertices[i] == q) {
-            rv.generators.push_back({ViewGenerator::Kind::blocker_vertex, pb.polygon, static_cast<int>(i)});
-            vertex_positions.insert(b3[i]);
-          }
-        }
-        for (std::size_t i = 0; i < nb; ++i) {
-          if (!pb.edges[i]) continue;
-          const std::optional<Point_2>& e0 = pb.vertices[i];
-          const std::optional<Point_2>& e1 = pb.vertices[(i + 1) % nb];
-          if ((e0 && *e0 == q) || (e1 && *e1 == q)) continue; // the edge's own endpoint
-          if (!on_closed_segment(q, pb.edges[i]->first, pb.edges[i]->second)) continue;
-          rv.generators.push_back({ViewGenerator::Kind::blocker_edge, pb.polygon, static_cast<int>(i)});
-          edge_lines.insert(edge_key(b3[i], by_3d(b3, i + 1)));
-        }
-        if (pb.crosses_source_plane) {
-          const Polygon& bp = sc.polygons[static_cast<std::size_t>(pb.polygon)];
-          if (sgn(dot(bp.normal, rv.point - b3[0])) == 0) {
-            rv.generators.push_back({ViewGenerator::Kind::blocker_plane, pb.polygon, 0});
-            ++plane_lines;
-          }
-        }
-      }
-      // An edge shared with a vertex already counted (a blocker's edge ending at a source vertex) is
-      // the same sight line: drop edges through a counted vertex
-      std::erase_if(edge_lines, [&](const std::pair<Point_3, Point_3>& e) {
-        return vertex_positions.count(e.first) > 0 || vertex_positions.count(e.second) > 0;
-      });
-      std::size_t nvtx = vertex_positions.size(), nedge = edge_lines.size() + static_cast<std::size_t>(plane_lines);
-      classify_region_vertex(rv, nvtx, nedge, plane_lines);
-      loop.push_back(std::move(rv));
-    }
+    for (const Point_2& q : loop2) loop.push_back(tag_vertex(q, pyr, source.polygon, s3, blockers, m_impl->polygons, sc));
     region.loops.push_back(std::move(loop));
   }
   return region;
@@ -445,5 +508,11 @@ void classify_region_vertex(RegionVertex& rv, std::size_t vertices, std::size_t 
     if (plane_lines > 0) rv.tags.push_back(Degeneracy::touching);
   }
 }
+
+Element Element::whole(const Scene& scene, int index) {
+  return Element{index, scene.points_of(scene.polygons.at(static_cast<std::size_t>(index)))};
+}
+
+Element Element::point(const Point_3& p, int polygon) { return Element{polygon, {p}}; }
 
 } // namespace penumbra

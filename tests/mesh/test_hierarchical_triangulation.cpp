@@ -19,6 +19,12 @@ using namespace penumbra::mesh_checks;
 namespace {
 
 Point_2 pt(const Rational& x, const Rational& y) { return {x, y}; }
+/// n/d in lowest terms (GMP's rational arithmetic requires it).
+Rational frac(int n, int d) {
+  Rational r(n, d);
+  r.canonicalize();
+  return r;
+}
 
 void require_conforming(const HierarchicalTriangulation& h) {
   std::string e = conformity_error(h);
@@ -219,8 +225,8 @@ TEST_CASE("a segment leaving the polygon is rejected", "[mesh][degenerate]") {
 
 TEST_CASE("many collinear points, points on edges, slivers", "[mesh][degenerate]") {
   HierarchicalTriangulation h(square(1));
-  for (int i = 1; i < 16; ++i) h.insert_point(pt(Rational(i, 16), Rational(i, 16)), grid); // on the diagonal
-  for (int i = 1; i < 8; ++i) h.insert_point(pt(Rational(i, 8), 0), grid);                 // on the boundary
+  for (int i = 1; i < 16; ++i) h.insert_point(pt(frac(i, 16), frac(i, 16)), grid); // on the diagonal
+  for (int i = 1; i < 8; ++i) h.insert_point(pt(frac(i, 8), 0), grid);                      // on the boundary
   require_conforming(h);
   // Slivers: points a hair off an edge, at a deeper level
   NodeId l = h.leaves().front();

@@ -1,7 +1,7 @@
 // The hsa91 baseline against what mathematics says: the white furnace (radiance Ke/(1-ρ) in a
 // closed box whatever blocks inside), energy balance, reciprocity, and effects decided exactly.
 #include "penumbra/radiosity/hsa91.hpp"
-#include "penumbra/radiosity/shaft.hpp"
+#include "penumbra/view/shaft.hpp"
 #include "penumbra/scene/cornell_box.hpp"
 #include "penumbra/scene/obj_loader.hpp"
 

@@ -7,6 +7,7 @@
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/view/visible_region.hpp"
 
+#include <algorithm>
 #include <array>
 #include <optional>
 #include <random>
@@ -103,6 +104,36 @@ inline SamplingCheck check_by_sampling(const Scene& scene, const VisibleRegion& 
                            " but the region says otherwise\n" + describe(r);
   }
   return out;
+}
+
+/// A loop rotated to start at its smallest vertex; loops sorted: regions compared whatever the order.
+inline std::vector<std::vector<std::pair<Point_3, RegionVertexKind>>> canonical(const VisibleRegion& r) {
+  std::vector<std::vector<std::pair<Point_3, RegionVertexKind>>> loops;
+  for (const std::vector<RegionVertex>& loop : r.loops) {
+    std::vector<std::pair<Point_3, RegionVertexKind>> l;
+    for (const RegionVertex& v : loop) l.emplace_back(v.point, v.kind);
+    auto smallest = std::min_element(l.begin(), l.end(), [](const auto& a, const auto& b) {
+      return compare_xyz(a.first, b.first) < 0;
+    });
+    std::rotate(l.begin(), smallest, l.end());
+    loops.push_back(std::move(l));
+  }
+  std::sort(loops.begin(), loops.end(), [](const auto& a, const auto& b) {
+    return compare_xyz(a.front().first, b.front().first) < 0;
+  });
+  return loops;
+}
+
+/// Equal regions: the same canonical loops (points and kinds), vector area and blockers.
+inline bool same_region(const VisibleRegion& a, const VisibleRegion& b) {
+  auto ca = canonical(a), cb = canonical(b);
+  if (ca.size() != cb.size()) return false;
+  for (std::size_t i = 0; i < ca.size(); ++i) {
+    if (ca[i].size() != cb[i].size()) return false;
+    for (std::size_t j = 0; j < ca[i].size(); ++j)
+      if (!(ca[i][j].first == cb[i][j].first) || ca[i][j].second != cb[i][j].second) return false;
+  }
+  return a.vector_area_2x() == b.vector_area_2x() && a.blocker_polygons == b.blocker_polygons;
 }
 
 } // namespace penumbra::view_checks

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <span>
+#include <vector>
 
 namespace penumbra {
 
@@ -16,5 +17,26 @@ using Vec3 = std::array<double, 3>;
 /// front of the source's plane; the part of the source behind p's tangent plane is clipped away.
 /// At most 8 source vertices. Cost: about 20 ns a vertex.
 double contour_form_factor_real(std::span<const Vec3> source, const Vec3& source_normal, const Vec3& p, const Vec3& n);
+
+/// A region's contour seen from one point, cached in double for the form factors the solver asks
+/// of a stored view (paper sec. 5.3: gathering at a vertex): each R_i = V_i - p formed exactly and
+/// rounded once, by the caller. The region's geometry stays exact in the view; this holds numbers
+/// only. The sum is the contour formula's (contour.hpp), the receiver's tangent-plane clip in
+/// double. Cost: about 20 ns a vertex, no allocation per query.
+class StoredContour {
+public:
+  StoredContour() = default;
+  /// `loops`: each loop's R_i in order (outer loops counter-clockwise about the source's normal,
+  /// holes clockwise, as VisibleRegion gives them); `in_front`: p strictly in front of the source.
+  StoredContour(std::vector<std::vector<Vec3>> loops, bool in_front);
+  /// F from the viewpoint with normal n (any length, not zero) to the region.
+  double form_factor(const Vec3& n) const;
+  std::size_t vertex_count() const { return m_r.size(); }
+
+private:
+  std::vector<Vec3> m_r;            ///< every loop's vectors, one after the other
+  std::vector<std::size_t> m_start; ///< where each loop starts in m_r, plus the end
+  bool m_in_front = false;
+};
 
 } // namespace penumbra

@@ -6,10 +6,12 @@
 
 #include "penumbra/exact/point.hpp"
 #include "penumbra/formfactor/contour.hpp"
+#include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/view/visible_region.hpp"
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,18 +22,21 @@ namespace penumbra {
 
 struct Scene;
 class RayCaster;
+class ShaftCuller;
 
 struct FormFactorMethod {
   enum class Kind {
     exact,      ///< exact visible region (view module) + contour formula
     skeleton,   ///< the visible region read from the point's Visibility Skeleton arcs (skeleton/point_view.hpp)
     unoccluded, ///< contour formula on the whole source, no visibility
+    update,     ///< the solver's path: the view from the complete blocker list of the source and the
+                ///< receiver element, then the contour sum cached in double (paper sec. 5.3)
     rays,       ///< Embree shadow rays, jittered stratified samples (`rays:N`)
   };
   Kind kind = Kind::exact;
   int rays = 0; ///< for Kind::rays
 
-  /// "exact", "skeleton", "unoccluded" or "rays:N" with N in [1, 10^8]; nullopt otherwise.
+  /// "exact", "skeleton", "unoccluded", "update" or "rays:N" with N in [1, 10^8]; nullopt otherwise.
   static std::optional<FormFactorMethod> parse(std::string_view text);
   std::string name() const;
 };
@@ -52,7 +57,18 @@ struct PointFormFactor {
   std::size_t arcs = 0;           ///< skeleton: arcs of the point's view bounding the source
   DegeneracyCounts degeneracies;  ///< region vertices' tags, plus the formula's position tags
   int rays = 0, blocked = 0;      ///< rays: shadow rays cast and found blocked
+  std::size_t blocker_list = 0;   ///< update: length of the complete blocker list(s) the view was built from
 };
+
+/// A view of one source part computed the solver's way (Kind::update).
+struct UpdatedView {
+  VisibleRegion region;
+  std::vector<int> blocker_list; ///< the complete list of the link (source part, receiver element)
+};
+
+/// The contour of a view, cached in double for repeated form factors from its viewpoint (the
+/// solver's stored view; Kind::update's last step): R_i = V_i - p formed exactly, rounded once.
+StoredContour store_contour(const VisibleRegion& view);
 
 /// Answers queries against one scene. Builds the exact viewer (triangulation, BVH) at once, the
 /// skeleton's scene on the first skeleton query and the Embree scene on the first ray query.
@@ -76,6 +92,16 @@ public:
   /// The visible regions of each part from p read from the skeleton (what Kind::skeleton integrates).
   std::vector<VisibleRegion> skeleton_regions(int source_number, const Point_3& p) const;
 
+  /// The polygons whose closed region contains p (the receiver elements p may belong to), in
+  /// increasing order. Exact.
+  std::vector<int> polygons_containing(const Point_3& p) const;
+
+  /// What Kind::update integrates: each part's view from p, built from the complete blocker list of
+  /// the part and the receiver polygon `receiver` (one holding p; -1: p alone is the receiver
+  /// element). The list of each link is computed once and kept. Any receiver holding p gives the
+  /// same regions (the lists are complete for all of it).
+  std::vector<UpdatedView> updated_regions(int source_number, const Point_3& p, int receiver) const;
+
 private:
   struct Skeleton;
   const Skeleton& skeleton() const;
@@ -83,6 +109,8 @@ private:
   ExactViewer m_viewer;
   mutable std::unique_ptr<Skeleton> m_skeleton;
   mutable std::unique_ptr<RayCaster> m_rays;
+  mutable std::unique_ptr<ShaftCuller> m_shafts;
+  mutable std::map<std::pair<int, int>, std::vector<int>> m_lists; ///< (source part, receiver) -> blocker list
 };
 
 } // namespace penumbra

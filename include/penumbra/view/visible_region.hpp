@@ -9,11 +9,13 @@
 
 #include "penumbra/exact/degeneracy.hpp"
 #include "penumbra/exact/point.hpp"
+#include "penumbra/view/element.hpp"
 
 #include <array>
 #include <iosfwd>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -66,12 +68,13 @@ void classify_region_vertex(RegionVertex& rv, std::size_t vertices, std::size_t 
 /// The visible part of a source from a point: loops on the source's plane, outer boundaries
 /// counter-clockwise about the source's normal, holes clockwise (so the contour formula adds them).
 struct VisibleRegion {
-  int source = 0;
+  int source = 0; ///< the source's polygon (source vertex and edge generators index the source element's points)
   Point_3 viewpoint;
   std::vector<std::vector<RegionVertex>> loops; ///< empty: nothing of the source is visible
   bool unoccluded = false;                      ///< no blocker removed anything: the region is the source
   int candidates = 0;                           ///< polygons the BVH returned
   int blockers = 0;                             ///< of those, polygons that cut the pyramid with area
+  std::vector<int> blocker_polygons;            ///< those polygons, in increasing order
 
   /// The loops as bare points (what formfactor::contour_form_factor takes).
   std::vector<std::vector<Point_3>> point_loops() const;
@@ -112,11 +115,19 @@ public:
   /// Cost: a BVH query, then O(k) exact clipping for k candidate triangles and one exact Boolean
   /// difference (about a few ms for tens of blockers: the reference method, not the solver's).
   VisibleRegion visible_region(int source, const Point_3& p) const;
+  /// The same for a source element (a triangle of a source's hierarchy, or a whole polygon), with
+  /// the same rules: the reference for element views.
+  VisibleRegion visible_region(const Element& source, const Point_3& p) const;
+  /// The view of a source element blocked by the listed polygons only (the solver's view update,
+  /// paper sec. 5.3: a complete blocker list of a link, ShaftCuller::blocker_list, gives the view
+  /// from the whole scene). No BVH query; an empty list is the unoccluded fast path.
+  VisibleRegion visible_region(const Element& source, const Point_3& p, std::span<const int> blockers) const;
 
   ViewpointSide side(int source, const Point_3& p) const;
   const Scene& scene() const;
 
 private:
+  VisibleRegion view(const Element& source, const Point_3& p, std::optional<std::span<const int>> blockers) const;
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };

@@ -1,4 +1,4 @@
-#include "penumbra/radiosity/shaft.hpp"
+#include "penumbra/view/shaft.hpp"
 
 #include "penumbra/exact/interval.hpp"
 #include "penumbra/exact/predicates.hpp"
@@ -192,15 +192,14 @@ ShaftCuller::ShaftCuller(const Scene& scene) : m_impl(std::make_unique<Impl>()) 
 
 ShaftCuller::~ShaftCuller() = default;
 
-std::vector<int> ShaftCuller::blockers(int a, int b, bool first_only) const {
-  const std::vector<Point_3>& pa = m_impl->points.at(static_cast<std::size_t>(a));
-  const std::vector<Point_3>& pb = m_impl->points.at(static_cast<std::size_t>(b));
-  std::vector<Point_3> both = pa;
-  both.insert(both.end(), pb.begin(), pb.end());
-  Hull hull(pa, pb);
+std::vector<int> ShaftCuller::blockers(std::span<const Point_3> a, std::span<const Point_3> b, int skip_a, int skip_b,
+                                      bool first_only) const {
+  std::vector<Point_3> both(a.begin(), a.end());
+  both.insert(both.end(), b.begin(), b.end());
+  Hull hull(a, b);
   std::vector<int> out;
   for (int c : m_impl->tree.query(internal::Box3::around(both))) {
-    if (c == a || c == b) continue;
+    if (c == skip_a || c == skip_b) continue;
     for (const std::array<Point_3, 3>& t : m_impl->triangles[static_cast<std::size_t>(c)])
       if (hull.meets_interior(t)) {
         out.push_back(c);
@@ -211,8 +210,19 @@ std::vector<int> ShaftCuller::blockers(int a, int b, bool first_only) const {
   return out;
 }
 
-std::vector<int> ShaftCuller::potential_blockers(int a, int b) const { return blockers(a, b, false); }
+std::vector<int> ShaftCuller::potential_blockers(int a, int b) const {
+  return blockers(m_impl->points.at(static_cast<std::size_t>(a)), m_impl->points.at(static_cast<std::size_t>(b)), a, b,
+                  false);
+}
 
-bool ShaftCuller::may_be_occluded(int a, int b) const { return !blockers(a, b, true).empty(); }
+bool ShaftCuller::may_be_occluded(int a, int b) const {
+  return !blockers(m_impl->points.at(static_cast<std::size_t>(a)), m_impl->points.at(static_cast<std::size_t>(b)), a, b,
+                   true)
+              .empty();
+}
+
+std::vector<int> ShaftCuller::blocker_list(const Element& a, const Element& b) const {
+  return blockers(a.points, b.points, a.polygon, b.polygon, false);
+}
 
 } // namespace penumbra

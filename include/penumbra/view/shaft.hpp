@@ -6,6 +6,7 @@
 // Ref: simulate only the effects a scene calls for; [HSA91] sec. 4 (visibility).
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/view/element.hpp"
 
 #include <memory>
 #include <span>
@@ -36,8 +37,20 @@ public:
   /// without testing the candidates after the first that meets the shaft.
   bool may_be_occluded(int a, int b) const;
 
+  /// The complete blocker list of two elements (paper sec. 5.3, receiver refinement): the polygons,
+  /// other than the elements' own, that meet the interior of the convex hull of a ∪ b, by their
+  /// triangles, in increasing order. Complete: a polygon that meets an open segment between a point
+  /// of a and a point of b at a point where it crosses the segment (not holding it in its plane,
+  /// not touching it with an edge or vertex from outside) meets the hull's interior; so the view
+  /// of a from any point of b, computed from this list alone, is the view from the whole scene.
+  /// Polygons touching the hull's boundary only (the receiver's edge neighbours, a ceiling around
+  /// a flush light) are not listed; coplanar elements (a flat hull) exchange nothing and get an
+  /// empty list. Empty: the link is unoccluded, exactly.
+  std::vector<int> blocker_list(const Element& a, const Element& b) const;
+
 private:
-  std::vector<int> blockers(int a, int b, bool first_only) const;
+  std::vector<int> blockers(std::span<const Point_3> a, std::span<const Point_3> b, int skip_a, int skip_b,
+                            bool first_only) const;
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };
