@@ -32,7 +32,7 @@ penumbra_module(scene
   DEPS penumbra_exact OpenMeshCore CGAL::CGAL)
 
 penumbra_module(io
-  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp io/points_csv.cpp io/svg_plot.cpp io/mesh_export.cpp
+  SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp io/points_csv.cpp io/svg_plot.cpp io/mesh_export.cpp io/gltf_writer.cpp
           io/csv_text.cpp io/ply_reader.cpp io/samples_csv.cpp io/pfm.cpp io/solution_dir.cpp io/reference_points.cpp
           io/comparison.cpp io/radiance_lookup.cpp
   DEPS penumbra_exact penumbra_scene penumbra_mesh nlohmann_json::nlohmann_json PNG::PNG)

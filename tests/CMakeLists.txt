@@ -21,11 +21,13 @@ add_executable(penumbra_tests
   io/test_io.cpp
   io/test_compare.cpp
   io/test_reference_points.cpp
+  io/test_gltf.cpp
   cli/test_compare.cpp
   view/test_visible_region.cpp
   cli/test_cli.cpp
   cli/test_ff.cpp
   cli/test_solve.cpp
+  cli/test_solve_glb.cpp
   radiosity/test_hsa91.cpp
   regression/test_degenerate_scenes.cpp
   regression/test_closure.cpp
@@ -48,6 +50,30 @@ target_compile_definitions(penumbra_tests PRIVATE
   PENUMBRA_BINARY="$<TARGET_FILE:penumbra_cli>")
 add_dependencies(penumbra_tests penumbra_cli)
 catch_discover_tests(penumbra_tests)
+
+# The Khronos glTF validator (npm package gltf-validator, JavaScript) for the solution.glb test,
+# installed into this build tree once, by version: quiet, and nothing to do when it is there
+option(PENUMBRA_GLTF_VALIDATOR "Install the Khronos glTF validator from npm and test solution.glb with it" ON)
+if(PENUMBRA_GLTF_VALIDATOR)
+  find_program(PENUMBRA_NODE node)
+  find_program(PENUMBRA_NPM npm)
+  if(NOT PENUMBRA_NODE OR NOT PENUMBRA_NPM)
+    message(FATAL_ERROR "node and npm are needed for the glTF validator: run scripts/setup, "
+                        "or configure with -DPENUMBRA_GLTF_VALIDATOR=OFF")
+  endif()
+  set(validator_version 2.0.0-dev.3.10)
+  set(validator_prefix ${CMAKE_BINARY_DIR}/npm)
+  set(validator_stamp ${validator_prefix}/gltf-validator-${validator_version}.stamp)
+  add_custom_command(OUTPUT ${validator_stamp}
+    COMMAND ${PENUMBRA_NPM} install --prefix ${validator_prefix} --no-audit --no-fund --loglevel=error
+            gltf-validator@${validator_version}
+    COMMAND ${CMAKE_COMMAND} -E touch ${validator_stamp}
+    COMMENT "npm: installing gltf-validator ${validator_version} into ${validator_prefix}")
+  add_custom_target(gltf_validator ALL DEPENDS ${validator_stamp})
+  add_dependencies(penumbra_tests gltf_validator)
+  target_compile_definitions(penumbra_tests PRIVATE PENUMBRA_NODE="${PENUMBRA_NODE}"
+    PENUMBRA_GLTF_VALIDATOR="${validator_prefix}/node_modules/gltf-validator")
+endif()
 
 # The generated scenes of scenes/paper are what scenes/generate/generate.py writes
 find_program(PENUMBRA_PYTHON3 python3)

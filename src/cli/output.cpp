@@ -1,5 +1,6 @@
 #include "output.hpp"
 
+#include "penumbra/io/gltf_writer.hpp"
 #include "penumbra/io/pfm.hpp"
 #include "penumbra/io/ply_writer.hpp"
 #include "penumbra/io/png_writer.hpp"
@@ -26,29 +27,44 @@ RenderRequest parse_render_request(const std::string& camera, const std::string&
   return r;
 }
 
+namespace {
+
+/// The solution's vertices with their radiance and tone-mapped sRGB colour, and its triangles with
+/// polygon number and level, as solution.ply and solution.glb store them.
+PlyMesh leaf_records(const SolutionMesh& mesh, const ToneMap& tone) {
+  PlyMesh records;
+  records.vertices.resize(mesh.positions.size());
+  for (std::size_t i = 0; i < records.vertices.size(); ++i) {
+    Rgb display = tone.display(mesh.radiance[i]);
+    for (std::size_t c = 0; c < 3; ++c) {
+      records.vertices[i].position[c] = static_cast<float>(mesh.positions[i][c]);
+      records.vertices[i].radiance[c] = static_cast<float>(mesh.radiance[i][c]);
+      records.vertices[i].colour[c] = encode_srgb(display[c]);
+    }
+  }
+  records.triangles.resize(mesh.triangles.size());
+  for (std::size_t t = 0; t < records.triangles.size(); ++t) {
+    PlyTriangle& r = records.triangles[t];
+    for (std::size_t k = 0; k < 3; ++k) r.vertices[k] = static_cast<std::uint32_t>(mesh.triangles[t][k]);
+    r.polygon = mesh.triangle_polygon[t];
+    r.level = t < mesh.triangle_level.size() ? mesh.triangle_level[t] : 0;
+  }
+  return records;
+}
+
+} // namespace
+
 void write_outputs(const std::string& out, const Scene& scene, const SolutionMesh& mesh, const RenderRequest& render,
                    Report& report, bool quiet) {
   auto t0 = std::chrono::steady_clock::now();
   std::filesystem::create_directories(out);
   ToneMap tone = ToneMap::for_solution(mesh);
 
-  // solution.ply: radiance and its tone-mapped sRGB colour per vertex
-  std::vector<PlyVertex> vertices(mesh.positions.size());
-  for (std::size_t i = 0; i < vertices.size(); ++i) {
-    Rgb display = tone.display(mesh.radiance[i]);
-    for (std::size_t c = 0; c < 3; ++c) {
-      vertices[i].position[c] = static_cast<float>(mesh.positions[i][c]);
-      vertices[i].radiance[c] = static_cast<float>(mesh.radiance[i][c]);
-      vertices[i].colour[c] = encode_srgb(display[c]);
-    }
-  }
-  std::vector<PlyTriangle> triangles(mesh.triangles.size());
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    for (std::size_t k = 0; k < 3; ++k) triangles[t].vertices[k] = static_cast<std::uint32_t>(mesh.triangles[t][k]);
-    triangles[t].polygon = mesh.triangle_polygon[t];
-    triangles[t].level = t < mesh.triangle_level.size() ? mesh.triangle_level[t] : 0;
-  }
-  write_ply(std::filesystem::path(out) / "solution.ply", vertices, triangles);
+  // solution.ply and solution.glb: the same vertices and triangles
+  const PlyMesh leaves = leaf_records(mesh, tone);
+  write_ply(std::filesystem::path(out) / "solution.ply", leaves.vertices, leaves.triangles);
+  write_glb(std::filesystem::path(out) / "solution.glb", leaves.vertices, leaves.triangles,
+            scene_objects(scene, leaves.triangles));
 
   // render.pfm, render.png (the same pixels tone-mapped) and render_mesh.png
   Camera camera = render.camera ? *render.camera : default_camera(mesh);
@@ -64,9 +80,8 @@ void write_outputs(const std::string& out, const Scene& scene, const SolutionMes
   write_report(report, std::filesystem::path(out) / "report.json");
   if (!quiet)
     std::cerr << "wrote " << out
-              << "/solution.ply, report.json, render.png, render.pfm, render_mesh.png (world adaptation "
+              << "/solution.ply, solution.glb, report.json, render.png, render.pfm, render_mesh.png (world adaptation "
               << tone.world_adaptation_luminance() << " cd/m2)\n";
-  (void)scene;
 }
 
 } // namespace penumbra::cli

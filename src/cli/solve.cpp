@@ -1,5 +1,6 @@
 // penumbra solve SCENE [--out DIR] [--method hsa91|vdhr] ...: solve, then write DIR/solution.ply,
-// DIR/report.json, DIR/render.png and DIR/render.pfm (DESIGN.md sec. 5, 6).
+// DIR/solution.glb, DIR/report.json, DIR/render.png, DIR/render.pfm and DIR/render_mesh.png
+// (DESIGN.md sec. 5, 6).
 #include "commands.hpp"
 #include "output.hpp"
 
@@ -98,7 +99,7 @@ int run_solve(const SolveOptions& o) {
 } // namespace
 
 void register_solve(CLI::App& app, Outcome& outcome) {
-  auto* cmd = app.add_subcommand("solve", "Solve a scene's radiosity; writes solution.ply, report.json, render.png, render.pfm");
+  auto* cmd = app.add_subcommand("solve", "Solve a scene's radiosity; writes solution.ply, solution.glb, report.json, render.png, render.pfm");
   static SolveOptions options;
   auto* opts = &options;
   cmd->add_option("SCENE", opts->scene, "Scene file: OBJ (with MTL) or MGF")->required();

@@ -8,7 +8,8 @@
 namespace penumbra {
 
 void write_png(const std::filesystem::path& path, const Image8& image) {
-  if (image.width <= 0 || image.height <= 0) throw std::runtime_error("cannot write an empty image to " + path.string());
+  if (image.width <= 0 || image.height <= 0)
+    throw std::runtime_error("cannot write an empty image to " + path.string());
   if (image.rgb.size() != static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
     throw std::runtime_error("image buffer size does not match its dimensions");
   std::error_code ec;
@@ -46,6 +47,11 @@ std::uint8_t encode_srgb(double linear) {
   if (linear >= 1) return 255;
   double s = linear <= 0.0031308 ? 12.92 * linear : 1.055 * std::pow(linear, 1 / 2.4) - 0.055;
   return static_cast<std::uint8_t>(std::lround(s * 255));
+}
+
+double decode_srgb(std::uint8_t encoded) {
+  const double s = encoded / 255.0;
+  return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
 }
 
 } // namespace penumbra

@@ -16,11 +16,6 @@ namespace penumbra {
 /// Plane coordinates of the hierarchy to 3D scene coordinates (the caller's projection, inverted).
 using PlaneLift = std::function<std::array<double, 3>(const Point_2&)>;
 
-struct PlyMesh {
-  std::vector<PlyVertex> vertices;
-  std::vector<PlyTriangle> triangles;
-};
-
 /// Every vertex of h (by VertexId) with its values, and h's live leaves (by increasing id) as
 /// triangles of polygon `polygon`. Radiance channel k is values channel k for k < channels; one
 /// channel is repeated as grey; missing channels are 0. Colour: encode_srgb of the radiance.

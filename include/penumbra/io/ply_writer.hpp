@@ -10,7 +10,7 @@ namespace penumbra {
 
 struct PlyVertex {
   std::array<float, 3> position{};
-  std::array<float, 3> radiance{};     ///< linear outgoing radiance B/pi per channel (r g b)
+  std::array<float, 3> radiance{};      ///< linear outgoing radiance B/pi per channel (r g b)
   std::array<std::uint8_t, 3> colour{}; ///< tone-mapped display colour (red green blue)
 };
 
@@ -18,6 +18,11 @@ struct PlyTriangle {
   std::array<std::uint32_t, 3> vertices{};
   std::int32_t polygon = 0; ///< the scene polygon number it belongs to
   std::int32_t level = 0;   ///< its depth in the polygon's hierarchy (0: unsubdivided)
+};
+
+struct PlyMesh {
+  std::vector<PlyVertex> vertices;
+  std::vector<PlyTriangle> triangles;
 };
 
 enum class PlyFormat { binary_little_endian, ascii };

@@ -12,9 +12,13 @@ struct Image8 {
   std::vector<std::uint8_t> rgb; ///< row-major, top row first, 3 bytes a pixel
   Image8() = default;
   Image8(int w, int h) : width(w), height(h), rgb(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 0) {}
-  std::uint8_t* pixel(int x, int y) { return rgb.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3; }
+  std::uint8_t* pixel(int x, int y) {
+    return rgb.data() +
+           (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+  }
   const std::uint8_t* pixel(int x, int y) const {
-    return rgb.data() + (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+    return rgb.data() +
+           (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
   }
 };
 
@@ -27,5 +31,9 @@ Image8 read_png(const std::filesystem::path& path);
 
 /// Linear [0,1] to sRGB-encoded 8 bit (IEC 61966-2-1 transfer function), clamped.
 std::uint8_t encode_srgb(double linear);
+
+/// sRGB-encoded 8 bit to linear [0,1] (IEC 61966-2-1), the inverse of encode_srgb on its values:
+/// encode_srgb(decode_srgb(c)) == c for every c.
+double decode_srgb(std::uint8_t encoded);
 
 } // namespace penumbra
