@@ -212,7 +212,7 @@ TEST_CASE("element views add up: the subdivision's views cover the polygon's vie
       ++checked;
     }
   }
-  CHECK(checked > 20);
+  CHECK(checked > (sanitized_build ? 5 : 20)); // fewer points under the sanitizers
 }
 
 TEST_CASE("the update method: any receiver polygon holding the point gives the same view and form factor", "[view][update][formfactor]") {
@@ -250,8 +250,8 @@ TEST_CASE("the update method: any receiver polygon holding the point gives the s
       }
     }
   }
-  CHECK(compared > 200);
-  CHECK(shared > 10);
+  CHECK(compared > (sanitized_build ? 40 : 200)); // every fifth receiver under the sanitizers
+  CHECK(shared > (sanitized_build ? 2 : 10));
 }
 
 TEST_CASE("stored contours agree with the exact contour formula, clipped or not", "[formfactor][update]") {
