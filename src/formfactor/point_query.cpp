@@ -3,6 +3,7 @@
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
+#include "penumbra/formfactor/internal/contour_impl.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/scene/adjacency.hpp"
@@ -99,18 +100,17 @@ std::vector<int> FormFactorQueries::polygons_containing(const Point_3& p) const 
 
 std::vector<UpdatedView> FormFactorQueries::updated_regions(int source_number, const Point_3& p, int receiver) const {
   if (!m_shafts) m_shafts = std::make_unique<ShaftCuller>(*m_scene);
-  Element receiver_element =
-      receiver >= 0 ? Element::whole(*m_scene, receiver) : Element::point(p);
+  auto receiver_element = [&] { return receiver >= 0 ? Element::whole(*m_scene, receiver) : Element::point(p); };
   std::vector<UpdatedView> out;
   for (int part : parts_of(source_number)) {
     Element source = Element::whole(*m_scene, part);
     if (receiver < 0) { // p alone: its own list, not kept
-      std::vector<int> list = m_shafts->blocker_list(source, receiver_element);
+      std::vector<int> list = m_shafts->blocker_list(source, receiver_element());
       out.push_back({m_viewer.visible_region(source, p, list), list});
       continue;
     }
     auto [it, fresh] = m_lists.try_emplace({part, receiver});
-    if (fresh) it->second = m_shafts->blocker_list(source, receiver_element);
+    if (fresh) it->second = m_shafts->blocker_list(source, receiver_element());
     out.push_back({m_viewer.visible_region(source, p, it->second), it->second});
   }
   return out;
@@ -132,12 +132,13 @@ StoredContour store_contour(const VisibleRegion& view) {
 namespace {
 
 /// The update method's value and counts: each part's view from its complete blocker list, its
-/// contour stored in double, the sum; position and tags decided exactly.
+/// contour stored in double, the sum; position, clipping and tags decided exactly by the contour
+/// formula's own preparation (as the other methods decide them).
 void evaluate_update(const FormFactorQueries& q, const Scene& scene, int source_number, const ReceiverPoint& at,
                      PointFormFactor& out) {
   std::vector<int> holders = q.polygons_containing(at.p);
   Vec3 n{to_real(at.n.x), to_real(at.n.y), to_real(at.n.z)};
-  out.value.position = PointPosition::behind;
+  internal::PreparedContour prepared;
   for (const UpdatedView& u : q.updated_regions(source_number, at.p, holders.empty() ? -1 : holders[0])) {
     const VisibleRegion& view = u.region;
     out.blocker_list += u.blocker_list.size();
@@ -147,18 +148,12 @@ void evaluate_update(const FormFactorQueries& q, const Scene& scene, int source_
     for (std::size_t i = 0; i < kinds.size(); ++i) out.vertex_kinds[i] += kinds[i];
     for (Degeneracy d : DegeneracyCounts::all()) out.degeneracies.add(d, view.degeneracies()[d]);
     const Polygon& poly = scene.polygons[static_cast<std::size_t>(view.source)];
-    int side = sgn(dot(poly.normal, at.p - scene.vertices[static_cast<std::size_t>(poly.vertices[0])]));
-    if (side > 0) out.value.position = PointPosition::in_front;
-    else if (side == 0 && out.value.position != PointPosition::in_front) {
-      out.value.position = PointPosition::in_plane;
-      out.value.tags.add(Degeneracy::point_on_source_plane);
-    }
-    for (const std::vector<RegionVertex>& loop : view.loops)
-      for (const RegionVertex& v : loop) {
-        int s = sgn(dot(at.n, v.point - at.p));
-        if (s == 0) out.value.tags.add(Degeneracy::grazing);
-        out.value.clipped = out.value.clipped || s < 0;
-      }
+    std::vector<std::vector<Point_3>> loops = view.point_loops();
+    internal::prepare_contour(scene.vertices[static_cast<std::size_t>(poly.vertices[0])], poly.normal, loops, at.p, at.n,
+                              prepared);
+    out.value.position = prepared.position; // the last part's, as evaluate() sums parts
+    out.value.clipped = out.value.clipped || prepared.clipped;
+    for (Degeneracy d : prepared.tags.list()) out.value.tags.add(d);
     out.value.value += store_contour(view).form_factor(n);
   }
   char buf[40];

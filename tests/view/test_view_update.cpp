@@ -246,6 +246,8 @@ TEST_CASE("the update method: any receiver polygon holding the point gives the s
         INFO("emitter " << e << " receiver " << r << " at " << to_string(p));
         CHECK(std::abs(upd.value.value - exact.value.value) <= 1e-12);
         CHECK(upd.value.position == exact.value.position);
+        CHECK(upd.value.tags == exact.value.tags);
+        CHECK(upd.value.clipped == exact.value.clipped);
         ++compared;
       }
     }
