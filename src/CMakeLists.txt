@@ -51,8 +51,8 @@ penumbra_module(formfactor
   DEPS penumbra_exact penumbra_scene penumbra_view penumbra_skeleton Boost::headers ${MPFR_LIBRARY} embree)
 
 penumbra_module(radiosity
-  SOURCES radiosity/tone_map.cpp radiosity/hsa91.cpp
-  DEPS penumbra_exact penumbra_scene penumbra_view penumbra_formfactor penumbra_io)
+  SOURCES radiosity/tone_map.cpp radiosity/hsa91.cpp radiosity/vdhr.cpp
+  DEPS penumbra_exact penumbra_scene penumbra_view penumbra_formfactor penumbra_io penumbra_mesh)
 
 penumbra_module(render
   SOURCES render/camera.cpp render/renderer.cpp

@@ -30,6 +30,7 @@ add_executable(penumbra_tests
   cli/test_solve.cpp
   cli/test_solve_glb.cpp
   radiosity/test_hsa91.cpp
+  radiosity/test_vdhr.cpp
   regression/test_degenerate_scenes.cpp
   regression/test_closure.cpp
   regression/test_generated_degeneracies.cpp

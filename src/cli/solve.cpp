@@ -6,6 +6,7 @@
 
 #include "penumbra/io/report.hpp"
 #include "penumbra/radiosity/hsa91.hpp"
+#include "penumbra/radiosity/vdhr.hpp"
 #include "penumbra/scene/load.hpp"
 
 #include <chrono>
@@ -30,40 +31,31 @@ struct SolveOptions {
   throw InputError(FileLoc{"penumbra solve", 0, 0}, "bad_option", option + ": " + message);
 }
 
-int run_solve(const SolveOptions& o) {
-  // Check the options before any work
-  if (o.method == "vdhr") bad_option("--method", "vdhr (the paper's algorithm) is not built yet (issues 5, 6); use hsa91");
-  if (o.precision != "double") bad_option("--precision", "hsa91 evaluates in double only");
-  if (o.predicates != "exact") bad_option("--predicates", "inexact predicates apply to the skeleton and vdhr, not to hsa91");
-  if (o.ff != "exact") bad_option("--ff", "hsa91 uses the contour formula with ray-cast visibility; only 'exact' is accepted");
+/// Options that every method shares, checked before any work.
+void check_common(const SolveOptions& o) {
   if (!(o.eps > 0) || !std::isfinite(o.eps)) bad_option("--eps", "must be a positive number");
   if (!(o.min_area > 0 && o.min_area < 1)) bad_option("--min-area", "must lie in (0, 1): a fraction of the scene's area");
   if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) bad_option("--tolerance", "must be a positive number");
   if (o.max_iterations < 1) bad_option("--max-iterations", "must be at least 1");
   if (o.threads < 1 || o.threads > 256) bad_option("--threads", "must lie in 1..256");
+}
+
+void check_hsa91(const SolveOptions& o) {
+  if (o.precision != "double") bad_option("--precision", "hsa91 evaluates in double only");
+  if (o.predicates != "exact") bad_option("--predicates", "inexact predicates apply to the skeleton and vdhr, not to hsa91");
+  if (o.ff != "exact") bad_option("--ff", "hsa91 uses the contour formula with ray-cast visibility; only 'exact' is accepted");
   if (o.rays < 1 || o.rays > 1000000) bad_option("--rays", "must lie in 1..1000000");
-  RenderRequest render = parse_render_request(o.camera, o.size, "penumbra solve");
+}
 
-  Report report;
-  report.scene = o.scene;
-  report.method = o.method;
-  report.options = {{"eps", std::to_string(o.eps)},         {"min_area", std::to_string(o.min_area)},
-                    {"tolerance", std::to_string(o.tolerance)}, {"max_iterations", std::to_string(o.max_iterations)},
-                    {"rays_per_link", std::to_string(o.rays)},  {"threads", std::to_string(o.threads)},
-                    {"seed", std::to_string(o.seed)},           {"size", o.size}};
-  if (o.two_sided) report.options.push_back({"two_sided", "true"});
-  auto t0 = std::chrono::steady_clock::now();
-  Scene scene = load_scene(o.scene, LoadOptions{o.two_sided});
-  report.add_timing("load", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  for (const Diagnostic& w : scene.warnings) {
-    report.warnings.push_back(format(w));
-    if (!o.quiet) std::cerr << format(w) << '\n';
-  }
-  // The scene's own camera, unless --camera overrides it; a malformed one is bad input
-  SceneFileCamera file_camera = scene_file_camera(std::filesystem::path(o.scene));
-  if (!file_camera.diagnostics.empty()) throw InputError(file_camera.diagnostics);
-  if (!render.camera) render.camera = file_camera.camera;
+void check_vdhr(const SolveOptions& o, bool rays_given) {
+  if (rays_given) bad_option("--rays", "shadow rays per link are hsa91's; vdhr computes exact views (use --ff rays:N to compare)");
+  if (o.precision != "double") bad_option("--precision", "vdhr evaluates form factors in double only so far");
+  if (o.predicates != "exact") bad_option("--predicates", "vdhr runs on exact predicates only so far");
+  if (o.ff != "exact") bad_option("--ff", "vdhr computes exact form factors only so far ('exact')");
+}
 
+/// Solve with hsa91; fill the report's counts and effects.
+SolutionMesh solve_hsa91_into(const Scene& scene, const SolveOptions& o, const Progress& progress, Report& report) {
   Hsa91Options so;
   so.eps = o.eps;
   so.min_area = o.min_area;
@@ -72,10 +64,7 @@ int run_solve(const SolveOptions& o) {
   so.threads = o.threads;
   so.rays_per_link = o.rays;
   so.seed = o.seed;
-  Progress progress;
-  if (!o.quiet) progress = [](const std::string& line) { std::cerr << line << '\n'; };
   Hsa91Result result = solve_hsa91(scene, so, progress);
-
   for (const auto& [phase, seconds] : result.stats.timings) report.add_timing(phase, seconds);
   report.add_count("polygons", scene.polygons.size());
   report.add_count("elements", result.stats.elements);
@@ -91,8 +80,78 @@ int run_solve(const SolveOptions& o) {
   report.add_count("pairs.maybe_occluded", result.stats.pairs_maybe_occluded);
   report.effects = result.effects;
   report.energy = result.energy;
+  return std::move(result.mesh);
+}
 
-  write_outputs(o.out, scene, result.mesh, render, report, o.quiet);
+/// Solve with vdhr; fill the report's counts, degeneracies, effects and stopping reason.
+SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Progress& progress, Report& report) {
+  VdhrOptions vo;
+  vo.eps = o.eps;
+  vo.min_area = o.min_area;
+  vo.tolerance = o.tolerance;
+  vo.max_iterations = o.max_iterations;
+  vo.threads = o.threads;
+  VdhrResult result = solve_vdhr(scene, vo, progress);
+  const VdhrStats& s = result.stats;
+  for (const auto& [phase, seconds] : s.timings) report.add_timing(phase, seconds);
+  report.add_count("polygons", scene.polygons.size());
+  report.add_count("leaf_triangles", s.leaves);
+  report.add_count("vertices", s.vertices);
+  report.add_count("polygon_polygon_links", s.polygon_polygon_links);
+  report.add_count("point_polygon_links", s.point_polygon_links);
+  report.add_count("iterations", static_cast<std::uint64_t>(s.iterations));
+  report.add_count("converged", s.converged ? 1 : 0);
+  report.add_count("views.computed", s.views);
+  report.add_count("views.unoccluded", s.views_unoccluded);
+  report.add_count("views.region_vertices", s.view_vertices);
+  report.add_count("refinements.receiver", s.receiver_refinements);
+  report.add_count("refinements.source", s.source_refinements);
+  report.add_count("pairs.facing", s.pairs_facing);
+  report.add_count("pairs.facing_away", s.pairs_facing_away);
+  report.add_count("pairs.unoccluded", s.pairs_unoccluded);
+  report.add_count("pairs.maybe_occluded", s.pairs_maybe_occluded);
+  report.add_count("pairs.black_receiver", s.pairs_black_receiver);
+  report.degeneracies = s.degeneracies;
+  report.effects = result.effects;
+  report.effects.push_back({"convergence", s.converged, static_cast<std::uint64_t>(s.iterations), s.stop_reason});
+  report.energy = result.energy;
+  return std::move(result.mesh);
+}
+
+int run_solve(const SolveOptions& o, bool rays_given) {
+  // Check the options before any work
+  check_common(o);
+  if (o.method == "vdhr") check_vdhr(o, rays_given);
+  else check_hsa91(o);
+  RenderRequest render = parse_render_request(o.camera, o.size, "penumbra solve");
+
+  Report report;
+  report.scene = o.scene;
+  report.method = o.method;
+  report.options = {{"eps", std::to_string(o.eps)},         {"min_area", std::to_string(o.min_area)},
+                    {"tolerance", std::to_string(o.tolerance)}, {"max_iterations", std::to_string(o.max_iterations)},
+                    {"threads", std::to_string(o.threads)},      {"size", o.size}};
+  if (o.method == "hsa91") {
+    report.options.push_back({"rays_per_link", std::to_string(o.rays)});
+    report.options.push_back({"seed", std::to_string(o.seed)});
+  }
+  if (o.two_sided) report.options.push_back({"two_sided", "true"});
+  auto t0 = std::chrono::steady_clock::now();
+  Scene scene = load_scene(o.scene, LoadOptions{o.two_sided});
+  report.add_timing("load", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  for (const Diagnostic& w : scene.warnings) {
+    report.warnings.push_back(format(w));
+    if (!o.quiet) std::cerr << format(w) << '\n';
+  }
+  // The scene's own camera, unless --camera overrides it; a malformed one is bad input
+  SceneFileCamera file_camera = scene_file_camera(std::filesystem::path(o.scene));
+  if (!file_camera.diagnostics.empty()) throw InputError(file_camera.diagnostics);
+  if (!render.camera) render.camera = file_camera.camera;
+
+  Progress progress;
+  if (!o.quiet) progress = [](const std::string& line) { std::cerr << line << '\n'; };
+  SolutionMesh mesh = o.method == "vdhr" ? solve_vdhr_into(scene, o, progress, report) : solve_hsa91_into(scene, o, progress, report);
+  write_outputs(o.out, scene, mesh, render, report, o.quiet);
   return ok;
 }
 
@@ -111,7 +170,8 @@ void register_solve(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--min-area", opts->min_area, "Smallest element, as a fraction of the scene's area")->capture_default_str();
   cmd->add_option("--tolerance", opts->tolerance, "Stop when radiosity changes by less than this, relative")->capture_default_str();
   cmd->add_option("--max-iterations", opts->max_iterations, "Stop after N iterations")->capture_default_str();
-  cmd->add_option("--rays", opts->rays, "Shadow rays per link that may be occluded")->capture_default_str();
+  static CLI::Option* rays_option = nullptr;
+  rays_option = cmd->add_option("--rays", opts->rays, "Shadow rays per link that may be occluded (hsa91)")->capture_default_str();
   cmd->add_option("--precision", opts->precision, "double or mpfr:BITS")->capture_default_str();
   cmd->add_option("--predicates", opts->predicates, "exact or inexact")
       ->check(CLI::IsMember({"exact", "inexact"}))
@@ -123,7 +183,7 @@ void register_solve(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--seed", opts->seed, "Seed of the visibility rays")->capture_default_str();
   cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   cmd->add_flag("--two-sided", opts->two_sided, two_sided_help);
-  cmd->callback([&outcome, opts] { outcome.code = run_solve(*opts); });
+  cmd->callback([&outcome, opts] { outcome.code = run_solve(*opts, rays_option->count() > 0); });
 }
 
 } // namespace penumbra::cli

@@ -193,12 +193,14 @@ ShaftCuller::ShaftCuller(const Scene& scene) : m_impl(std::make_unique<Impl>()) 
 ShaftCuller::~ShaftCuller() = default;
 
 std::vector<int> ShaftCuller::blockers(std::span<const Point_3> a, std::span<const Point_3> b, int skip_a, int skip_b,
-                                      bool first_only) const {
+                                      bool first_only, std::optional<std::span<const int>> candidates) const {
   std::vector<Point_3> both(a.begin(), a.end());
   both.insert(both.end(), b.begin(), b.end());
   Hull hull(a, b);
   std::vector<int> out;
-  for (int c : m_impl->tree.query(internal::Box3::around(both))) {
+  std::vector<int> found;
+  if (!candidates) found = m_impl->tree.query(internal::Box3::around(both));
+  for (int c : candidates ? *candidates : std::span<const int>(found)) {
     if (c == skip_a || c == skip_b) continue;
     for (const std::array<Point_3, 3>& t : m_impl->triangles[static_cast<std::size_t>(c)])
       if (hull.meets_interior(t)) {
@@ -212,17 +214,21 @@ std::vector<int> ShaftCuller::blockers(std::span<const Point_3> a, std::span<con
 
 std::vector<int> ShaftCuller::potential_blockers(int a, int b) const {
   return blockers(m_impl->points.at(static_cast<std::size_t>(a)), m_impl->points.at(static_cast<std::size_t>(b)), a, b,
-                  false);
+                  false, std::nullopt);
 }
 
 bool ShaftCuller::may_be_occluded(int a, int b) const {
   return !blockers(m_impl->points.at(static_cast<std::size_t>(a)), m_impl->points.at(static_cast<std::size_t>(b)), a, b,
-                   true)
+                   true, std::nullopt)
               .empty();
 }
 
 std::vector<int> ShaftCuller::blocker_list(const Element& a, const Element& b) const {
-  return blockers(a.points, b.points, a.polygon, b.polygon, false);
+  return blockers(a.points, b.points, a.polygon, b.polygon, false, std::nullopt);
+}
+
+std::vector<int> ShaftCuller::blocker_list(const Element& a, const Element& b, std::span<const int> candidates) const {
+  return blockers(a.points, b.points, a.polygon, b.polygon, false, candidates);
 }
 
 } // namespace penumbra

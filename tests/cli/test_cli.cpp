@@ -25,15 +25,6 @@ TEST_CASE("usage errors exit 2", "[cli]") {
   CHECK(run_cli("solve x.obj --method nonsense").status == 2);
 }
 
-TEST_CASE("commands not built yet say so and exit 2", "[cli]") {
-  std::string scene = source_path("scenes/cornell_box.obj");
-  for (const char* cmd : {"solve --method vdhr "}) {
-    RunResult r = run_cli(std::string(cmd) + scene);
-    CHECK(r.status == 2);
-    CHECK(r.err.find("not built yet") != std::string::npos);
-  }
-}
-
 TEST_CASE("skeleton --check: exit 0 when consistent, 3 with each violation named", "[cli][skeleton]") {
   std::string scene = source_path("degenerate_scenes/edge_on_plane.obj");
   RunResult good = run_cli("skeleton --check " + scene);

@@ -38,6 +38,29 @@ TEST_CASE("solve writes solution.ply, report.json, render.png on the Cornell box
   fs::remove_all(out);
 }
 
+TEST_CASE("solve --method vdhr writes the outputs and a report of its links, views and convergence", "[cli][solve][vdhr][cornell]") {
+  fs::path out = fs::temp_directory_path() / ("penumbra-vdhr-test-" + std::to_string(::getpid()));
+  RunResult r = run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --method vdhr --out " +
+                        shell_quote(out.string()) + " --min-area 0.01 --eps 0.05 --max-iterations 2 --size 64x48 --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  for (const char* f : {"solution.ply", "solution.glb", "report.json", "render.png", "render_mesh.png"}) CHECK(fs::exists(out / f));
+  nlohmann::json j = nlohmann::json::parse(slurp(out / "report.json"));
+  CHECK(j["method"] == "vdhr");
+  const nlohmann::json& c = j["counts"];
+  CHECK(c["point_polygon_links"].get<int>() > 0);
+  CHECK(c["polygon_polygon_links"].get<int>() > 0);
+  CHECK(c["vertices"].get<int>() > 66); // the original vertices, then the grid's
+  CHECK(c["views"]["computed"].get<int>() >= c["views"]["unoccluded"].get<int>());
+  CHECK(c["iterations"].get<int>() == 2);
+  // Emitted power: π Ke A of the light, mean over channels: π · 11 · 13650
+  CHECK(j["energy"]["emitted_w"].get<double>() == Approx(3.141592653589793 * 11 * 13650).epsilon(1e-9));
+  bool said = false;
+  for (const nlohmann::json& e : j["effects"]) said = said || e["name"] == "convergence";
+  CHECK(said);
+  fs::remove_all(out);
+}
+
 TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
   std::string scene = shell_quote(source_path("scenes/cornell_box.obj"));
   struct Case {
@@ -54,7 +77,11 @@ TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
       {"--threads 0", "--threads"},
       {"--rays 0", "--rays"},
       {"--precision mpfr:128", "--precision"},
-      {"--method vdhr", "not built yet"},
+      {"--method vdhr --rays 4", "--rays"},
+      {"--method vdhr --precision mpfr:128", "--precision"},
+      {"--method vdhr --ff rays:16", "--ff"},
+      {"--method vdhr --predicates inexact", "--predicates"},
+      {"--method vdhr --tolerance 0", "--tolerance"},
   };
   for (const Case& c : cases) {
     RunResult r = run_cli("solve " + scene + " --quiet --out /nonexistent-dir-never-written " + c.args);

@@ -9,6 +9,7 @@
 #include "penumbra/view/element.hpp"
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -47,10 +48,14 @@ public:
   /// a flush light) are not listed; coplanar elements (a flat hull) exchange nothing and get an
   /// empty list. Empty: the link is unoccluded, exactly.
   std::vector<int> blocker_list(const Element& a, const Element& b) const;
+  /// The same, testing only `candidates` (polygon indices, increasing): the list of a link whose
+  /// elements hold a and b, since the hull of parts lies inside the hull of the wholes (receiver
+  /// and source refinement, paper sec. 5.3). No BVH query.
+  std::vector<int> blocker_list(const Element& a, const Element& b, std::span<const int> candidates) const;
 
 private:
   std::vector<int> blockers(std::span<const Point_3> a, std::span<const Point_3> b, int skip_a, int skip_b,
-                            bool first_only) const;
+                            bool first_only, std::optional<std::span<const int>> candidates) const;
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };

@@ -1,0 +1,93 @@
+#pragma once
+// The paper's solver: visibility-driven hierarchical radiosity (paper sec. 3-5, 6.1, Fig. 7, 12, 14).
+//
+// Every scene polygon carries a hierarchy of constrained Delaunay triangulations (mesh module);
+// radiosity lives at its vertices and is linear over its leaves. Light is gathered AT VERTICES with
+// exact point-to-element form factors: the exact view of each source element from the vertex
+// (view module, from the complete blocker list of the polygon-polygon link it belongs to), then the
+// contour formula on the stored view. Polygon-polygon links (receiver node, source node) carry the
+// blocker list and the refinement decisions; a vertex gathers, for each source polygon linked to
+// the leaves around it, from the finest tiling of that source the links there ask for.
+//
+//   computeCoarseLighting  gather + pull at the original vertices, `coarse_passes` times
+//   while not converged:   refine links (perceptual oracle, sec. 6.1, 6.3): receiver refinement
+//                          subdivides the receiver node (regular grid, sec. 6.2), source
+//                          refinement links the receiver to the source's children
+//                          gather at every vertex, pull (Fig. 12)
+//
+// Until the discontinuity meshing lands, subdivision is regular at every iteration and the
+// visibility oracle is the minimal one: a link with a non-empty blocker list whose unoccluded
+// transfer is visible is refined.
+
+#include "penumbra/exact/degeneracy.hpp"
+#include "penumbra/io/report.hpp"
+#include "penumbra/mesh/hierarchical_triangulation.hpp"
+#include "penumbra/radiosity/solution.hpp"
+#include "penumbra/radiosity/tone_map.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace penumbra {
+
+struct VdhrOptions {
+  double eps = 0.02;        ///< ε_percep: visible difference, as a fraction of the display's maximum (paper sec. 6.1)
+  double min_area = 1e-4;   ///< smallest element, as a fraction of the scene's total area
+  double tolerance = 1e-3;  ///< stop when no vertex's radiosity changes by more than this · max B
+  int max_iterations = 30;  ///< refinement iterations after the coarse lighting (0: coarse lighting only)
+  int coarse_passes = 3;    ///< gather/pull passes at the original vertices (paper sec. 4.1)
+  int threads = 2;
+  ToneMapOptions tone;      ///< Ward's operator for the perceptual oracle
+};
+
+/// One mesh vertex as the solver left it, in the solver's doubles (the PLY has float32).
+struct VdhrVertex {
+  int polygon = 0;          ///< index into Scene::polygons
+  VertexId id = 0;          ///< in that polygon's hierarchy
+  Point_3 position;         ///< exact
+  Provenance provenance;
+  Rgb radiosity{};          ///< B = E + ρ H
+  Rgb irradiance{};         ///< H, gathered
+  double form_factor_sum = 0; ///< Σ over every gathered source element of F(v, element)
+  std::size_t sources = 0;  ///< source elements gathered from
+};
+
+struct VdhrStats {
+  int iterations = 0;
+  bool converged = false;
+  std::string stop_reason;
+  double last_change = 0;
+  std::uint64_t vertices = 0, leaves = 0;
+  std::uint64_t polygon_polygon_links = 0, point_polygon_links = 0;
+  std::uint64_t views = 0, views_unoccluded = 0, view_vertices = 0;
+  std::uint64_t receiver_refinements = 0, source_refinements = 0;
+  std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
+  std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
+  DegeneracyCounts degeneracies;          ///< tags of the views' vertices
+  std::vector<std::pair<std::string, double>> timings;
+};
+
+struct VdhrResult {
+  SolutionMesh mesh;
+  VdhrStats stats;
+  std::vector<VdhrVertex> vertices;
+  std::vector<EffectDecision> effects;
+  EnergyBalance energy;
+  std::array<double, 3> emitted_rgb{}, absorbed_rgb{}, escaped_rgb{};
+  /// A_a F_ab per ordered pair of polygon indices (a receives from b), integrated over a's leaves
+  /// from the vertex form factors. Reciprocity says A_a F_ab = A_b F_ba.
+  std::map<std::pair<int, int>, double> area_form_factors;
+};
+
+/// Progress messages, one line each.
+using VdhrProgress = std::function<void(const std::string&)>;
+
+/// Solve. Throws std::invalid_argument for absurd options (eps <= 0, min_area outside (0, 1),
+/// tolerance <= 0, max_iterations < 0, coarse_passes < 1, threads < 1).
+VdhrResult solve_vdhr(const Scene& scene, const VdhrOptions& options, const VdhrProgress& progress = {});
+
+} // namespace penumbra

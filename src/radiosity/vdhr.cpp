@@ -1,0 +1,763 @@
+#include "penumbra/radiosity/vdhr.hpp"
+
+#include "penumbra/exact/predicates.hpp"
+#include "penumbra/formfactor/contour_real.hpp"
+#include "penumbra/formfactor/point_query.hpp"
+#include "penumbra/mesh/push_pull.hpp"
+#include "penumbra/view/shaft.hpp"
+#include "penumbra/view/visible_region.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace penumbra {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double mean(const Rgb& c) { return (c[0] + c[1] + c[2]) / 3; }
+
+Vec3 to_vec(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
+Vec3 to_vec(const Vector_3& v) { return {to_real(v.x), to_real(v.y), to_real(v.z)}; }
+
+double length(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  return length({u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]}) / 2;
+}
+
+/// Whether two counter-clockwise triangles share interior (a set of positive area). Exact:
+/// convex polygons overlap with area unless an edge line of one has the other in its closed outer
+/// half-plane (separating axes in 2D).
+bool interiors_meet(const std::array<Point_2, 3>& a, const std::array<Point_2, 3>& b) {
+  auto separated_by = [](const std::array<Point_2, 3>& t, const std::array<Point_2, 3>& other) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Point_2 &p = t[k], &q = t[(k + 1) % 3];
+      bool all_outside = true;
+      for (const Point_2& o : other) all_outside = all_outside && orientation(p, q, o) != Sign::positive;
+      if (all_outside) return true;
+    }
+    return false;
+  };
+  return !separated_by(a, b) && !separated_by(b, a);
+}
+
+/// One scene polygon: its hierarchy, in the 2D frame of the coordinate plane its normal is most
+/// nearly along (orientation kept, so counter-clockwise corners are counter-clockwise about the normal).
+struct PolygonMesh {
+  int index = 0;
+  int axis = 2;
+  bool flip = false;
+  Vector_3 normal;
+  Rational offset; ///< the plane is normal · X = offset
+  Vec3 unit_normal{};
+  Rgb rho{}, emission{}; ///< reflectance; emitted radiosity E = π L_e
+  HierarchicalTriangulation h;
+  std::vector<Point_3> lifted;     ///< per VertexId: the exact 3D point
+  std::vector<int> vertex;         ///< per VertexId: index into Solver::m_vertices
+  std::vector<std::vector<Real>> node_b; ///< per NodeId: pulled radiosity (3 channels)
+  std::vector<std::vector<int>> links_at; ///< per NodeId: links received there
+
+  PolygonMesh(int i, const Polygon& p, std::vector<Point_2> flat, int ax, bool fl)
+      : index(i), axis(ax), flip(fl), normal(p.normal), h(flat) {}
+
+  Point_3 lift(const Point_2& q) const {
+    Rational a = q.x, b = q.y;
+    if (flip) std::swap(a, b);
+    // project() keeps (y,z), (z,x) or (x,y); solve the plane for the dropped coordinate
+    Point_3 p;
+    switch (axis) {
+    case 0: p.y = a, p.z = b, p.x = (offset - normal.y * p.y - normal.z * p.z) / normal.x; break;
+    case 1: p.z = a, p.x = b, p.y = (offset - normal.z * p.z - normal.x * p.x) / normal.y; break;
+    default: p.x = a, p.y = b, p.z = (offset - normal.x * p.x - normal.y * p.y) / normal.z; break;
+    }
+    return p;
+  }
+  std::array<Point_2, 3> corners_2d(NodeId n) const {
+    const auto& c = h.corners(n);
+    return {h.vertex(c[0]).position, h.vertex(c[1]).position, h.vertex(c[2]).position};
+  }
+  double area(NodeId n) const {
+    if (n == h.root()) return 0; // not asked: links start at level 0
+    const auto& c = h.corners(n);
+    return triangle_area(to_vec(lifted[c[0]]), to_vec(lifted[c[1]]), to_vec(lifted[c[2]]));
+  }
+  Rgb b_of(NodeId n) const { return {node_b[n][0], node_b[n][1], node_b[n][2]}; }
+};
+
+/// A polygon-polygon link (paper sec. 4.2.3): the receiver node gathers from the source node.
+struct Link {
+  int receiver = 0, source = 0; ///< mesh (= scene polygon) indices
+  NodeId r = 0, s = 0;
+  bool alive = true;
+  std::vector<int> blockers; ///< complete blocker list of (receiver node, source node)
+};
+
+/// A point-polygon link of one vertex (paper sec. 4.2.1): the form factor of its exact view.
+struct PointLink {
+  int source = 0;
+  NodeId s = 0;
+  double ff = 0;
+};
+
+struct Vertex {
+  int mesh = 0;
+  VertexId id = 0;
+  Point_3 p;
+  Rgb b{}, b_previous{}, h{};
+  std::vector<PointLink> cache;  ///< every view computed at this vertex, by (source, node)
+  std::vector<std::size_t> gathered; ///< the cache entries of the current tiling
+  double ff_sum = 0;
+};
+
+/// A view to compute: vertex, source element, the link whose blocker list is complete for it.
+struct ViewRequest {
+  int vertex = 0, source = 0, link = 0;
+  NodeId s = 0;
+};
+
+class Solver {
+public:
+  Solver(const Scene& scene, const VdhrOptions& o, const VdhrProgress& progress)
+      : m_scene(scene), m_o(o), m_progress(progress), m_viewer(scene), m_shafts(scene) {}
+
+  VdhrResult run();
+
+private:
+  // --- Meshes -------------------------------------------------------------------------------
+
+  void build_meshes() {
+    for (std::size_t i = 0; i < m_scene.polygons.size(); ++i) {
+      const Polygon& p = m_scene.polygons[i];
+      const Material& mat = m_scene.materials[static_cast<std::size_t>(p.material)];
+      int axis = dominant_axis(p.normal);
+      const Rational& c = axis == 0 ? p.normal.x : axis == 1 ? p.normal.y : p.normal.z;
+      bool flip = sgn(c) < 0;
+      std::vector<Point_3> pts = m_scene.points_of(p);
+      std::vector<Point_2> flat;
+      for (const Point_3& v : pts) flat.push_back(project(v, axis, flip));
+      PolygonMesh m(static_cast<int>(i), p, flat, axis, flip);
+      m.offset = dot(p.normal, pts[0] - Point_3{0, 0, 0});
+      Vec3 n = to_vec(p.normal);
+      double len = length(n);
+      m.unit_normal = {n[0] / len, n[1] / len, n[2] / len};
+      m.rho = mat.kd;
+      for (std::size_t k = 0; k < 3; ++k) m.emission[k] = std::numbers::pi * mat.ke[k];
+      m_meshes.push_back(std::move(m));
+      m_total_area += p.area;
+    }
+    for (PolygonMesh& m : m_meshes) add_new_vertices(m);
+  }
+
+  /// Vertex records for the vertices the hierarchy gained; their radiosity starts as the linear
+  /// interpolation in their home triangle (the lazy wavelet's ΔB = 0) until they gather.
+  void add_new_vertices(PolygonMesh& m) {
+    std::size_t first = m.lifted.size();
+    if (first == m.h.vertex_count()) return;
+    std::vector<NodeId> home = first == 0 ? std::vector<NodeId>{} : vertex_homes(m.h);
+    for (VertexId v = static_cast<VertexId>(first); v < m.h.vertex_count(); ++v) {
+      m.lifted.push_back(m.lift(m.h.vertex(v).position));
+      Vertex x;
+      x.mesh = m.index;
+      x.id = v;
+      x.p = m.lifted.back();
+      x.b = m.emission;
+      if (!home.empty() && home[v] != m.h.root()) {
+        std::array<Rational, 3> w = barycentric(m.h, home[v], m.h.vertex(v).position);
+        const auto& c = m.h.corners(home[v]);
+        for (std::size_t k = 0; k < 3; ++k) {
+          x.b[k] = 0;
+          for (std::size_t i = 0; i < 3; ++i) x.b[k] += to_real(w[i]) * m_vertices[static_cast<std::size_t>(m.vertex[c[i]])].b[k];
+        }
+      }
+      m.vertex.push_back(static_cast<int>(m_vertices.size()));
+      m_vertices.push_back(std::move(x));
+    }
+  }
+
+  Element element(const PolygonMesh& m, NodeId n) const {
+    if (n == m.h.root()) return Element::whole(m_scene, m.index);
+    const auto& c = m.h.corners(n);
+    return Element{m.index, {m.lifted[c[0]], m.lifted[c[1]], m.lifted[c[2]]}};
+  }
+
+  // --- Links --------------------------------------------------------------------------------
+
+  /// Link receiver node r to source node s, its blocker list from `candidates` (the list of a link
+  /// whose nodes hold these: complete for them too) or, without, from the whole scene.
+  int add_link(int receiver, NodeId r, int source, NodeId s, const std::vector<int>* candidates) {
+    PolygonMesh& m = m_meshes[static_cast<std::size_t>(receiver)];
+    if (m.links_at.size() <= r) m.links_at.resize(static_cast<std::size_t>(r) + 1);
+    for (int l : m.links_at[r])
+      if (m_links[static_cast<std::size_t>(l)].alive && m_links[static_cast<std::size_t>(l)].source == source &&
+          m_links[static_cast<std::size_t>(l)].s == s)
+        return l; // already there (links re-homed from two dead nodes)
+    Link link;
+    link.receiver = receiver;
+    link.source = source;
+    link.r = r;
+    link.s = s;
+    auto t0 = Clock::now();
+    Element re = element(m, r), se = element(m_meshes[static_cast<std::size_t>(source)], s);
+    if (!candidates) link.blockers = m_shafts.blocker_list(re, se);
+    else if (!candidates->empty()) link.blockers = m_shafts.blocker_list(re, se, *candidates);
+    m_seconds_lists += std::chrono::duration<double>(Clock::now() - t0).count();
+    m_links.push_back(std::move(link));
+    int id = static_cast<int>(m_links.size()) - 1;
+    m.links_at[r].push_back(id);
+    return id;
+  }
+
+  /// Initial links (paper sec. 4.1): every level-0 triangle of a receiver to every polygon in
+  /// front of it that is in front of the receiver; no link to a receiver that reflects nothing.
+  void initial_links() {
+    std::size_t np = m_meshes.size();
+    for (std::size_t a = 0; a < np; ++a)
+      for (std::size_t b = 0; b < np; ++b) {
+        if (a == b) continue;
+        if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
+          m_stats.pairs_facing_away += a < b;
+          continue;
+        }
+        std::vector<int> pair_list = m_shafts.potential_blockers(static_cast<int>(a), static_cast<int>(b));
+        if (a < b) {
+          ++m_stats.pairs_facing;
+          ++(pair_list.empty() ? m_stats.pairs_unoccluded : m_stats.pairs_maybe_occluded);
+        }
+        PolygonMesh& r = m_meshes[a];
+        if (mean(r.rho) <= 0) {
+          ++m_stats.pairs_black_receiver;
+          continue;
+        }
+        for (NodeId n : r.h.nodes_at_level(0))
+          add_link(static_cast<int>(a), n, static_cast<int>(b), m_meshes[b].h.root(), &pair_list);
+      }
+  }
+
+  // --- Gather at vertices (paper sec. 4.2.1, Fig. 12) ---------------------------------------
+
+  /// The source elements a vertex gathers from: for each source polygon linked to a node holding
+  /// the vertex, the finest tiling the links there ask for (a link to a node and one to its
+  /// descendant give the descendant's siblings too), each with a link whose blocker list is
+  /// complete for it (its source node holds the element, its receiver node the vertex).
+  std::vector<ViewRequest> tiling(int vi) const {
+    const Vertex& v = m_vertices[static_cast<std::size_t>(vi)];
+    const PolygonMesh& m = m_meshes[static_cast<std::size_t>(v.mesh)];
+    std::set<NodeId> chain;
+    for (NodeId leaf : m.h.locate(m.h.vertex(v.id).position))
+      for (std::optional<NodeId> n = leaf; n; n = m.h.parent(*n)) chain.insert(*n);
+    std::map<int, std::map<NodeId, int>> asked; // source -> node -> link
+    for (NodeId n : chain) {
+      if (n >= m.links_at.size()) continue;
+      for (int l : m.links_at[n]) {
+        const Link& link = m_links[static_cast<std::size_t>(l)];
+        if (link.alive) asked[link.source].emplace(link.s, l);
+      }
+    }
+    std::vector<ViewRequest> out;
+    for (auto& [source, nodes] : asked) {
+      const HierarchicalTriangulation& h = m_meshes[static_cast<std::size_t>(source)].h;
+      // Replace every node that has an asked descendant by its children, until none has
+      for (bool changed = true; changed;) {
+        changed = false;
+        for (auto it = nodes.begin(); it != nodes.end(); ++it) {
+          bool ancestor = false;
+          for (const auto& [other, link] : nodes) {
+            if (other == it->first) continue;
+            for (std::optional<NodeId> up = h.parent(other); up && !ancestor; up = h.parent(*up)) ancestor = *up == it->first;
+            if (ancestor) break;
+          }
+          if (!ancestor) continue;
+          NodeId n = it->first;
+          int link = it->second;
+          nodes.erase(it);
+          for (NodeId c : h.children(n)) nodes.emplace(c, link);
+          changed = true;
+          break;
+        }
+      }
+      for (const auto& [node, link] : nodes) out.push_back({vi, source, link, node});
+    }
+    return out;
+  }
+
+  double compute_view(const ViewRequest& q, DegeneracyCounts& tags, std::uint64_t& region_vertices, bool& unoccluded) const {
+    const Vertex& v = m_vertices[static_cast<std::size_t>(q.vertex)];
+    const PolygonMesh& src = m_meshes[static_cast<std::size_t>(q.source)];
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(v.mesh)];
+    const Link& link = m_links[static_cast<std::size_t>(q.link)];
+    VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
+    DegeneracyCounts d = view.degeneracies();
+    for (Degeneracy g : DegeneracyCounts::all()) tags.add(g, d[g]);
+    region_vertices += view.vertex_count();
+    unoccluded = view.unoccluded;
+    return store_contour(view).form_factor(rec.unit_normal);
+  }
+
+  /// Views not computed yet, on all threads; each request writes its own slot.
+  void compute_views(const std::vector<ViewRequest>& todo, std::vector<double>& ff) {
+    ff.assign(todo.size(), 0);
+    int threads = std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size())));
+    std::vector<DegeneracyCounts> tags(static_cast<std::size_t>(threads));
+    std::vector<std::uint64_t> region_vertices(static_cast<std::size_t>(threads), 0), unoccluded(static_cast<std::size_t>(threads), 0);
+    auto work = [&](std::size_t t) {
+      for (std::size_t i = t; i < todo.size(); i += static_cast<std::size_t>(threads)) {
+        bool clear = false;
+        ff[i] = compute_view(todo[i], tags[t], region_vertices[t], clear);
+        unoccluded[t] += clear;
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, static_cast<std::size_t>(t));
+    if (!todo.empty()) work(0);
+    for (std::thread& t : pool) t.join();
+    for (std::size_t t = 0; t < tags.size(); ++t) {
+      for (Degeneracy g : DegeneracyCounts::all()) m_stats.degeneracies.add(g, tags[t][g]);
+      m_stats.view_vertices += region_vertices[t];
+      m_stats.views_unoccluded += unoccluded[t];
+    }
+    m_stats.views += todo.size();
+  }
+
+  /// Gather at every vertex from its tiling (views computed once per vertex and element), then
+  /// B = E + ρ H. Returns the largest change of a vertex's radiosity relative to max B.
+  double gather() {
+    // Which elements each vertex gathers from, and the views still missing
+    std::vector<ViewRequest> todo;
+    std::vector<std::vector<ViewRequest>> wanted(m_vertices.size());
+    for (std::size_t vi = 0; vi < m_vertices.size(); ++vi) {
+      const Vertex& v = m_vertices[vi];
+      if (mean(m_meshes[static_cast<std::size_t>(v.mesh)].rho) <= 0) continue;
+      wanted[vi] = tiling(static_cast<int>(vi));
+      for (const ViewRequest& q : wanted[vi])
+        if (!find_cached(v, q.source, q.s)) todo.push_back(q);
+    }
+    std::vector<double> ff;
+    auto t0 = Clock::now();
+    compute_views(todo, ff);
+    m_seconds_views += std::chrono::duration<double>(Clock::now() - t0).count();
+    for (std::size_t i = 0; i < todo.size(); ++i)
+      m_vertices[static_cast<std::size_t>(todo[i].vertex)].cache.push_back({todo[i].source, todo[i].s, ff[i]});
+    // Sum with the radiosity pulled to each source element
+    double change = 0, b_max = 0;
+    for (std::size_t vi = 0; vi < m_vertices.size(); ++vi) {
+      Vertex& v = m_vertices[vi];
+      const PolygonMesh& m = m_meshes[static_cast<std::size_t>(v.mesh)];
+      v.b_previous = v.b;
+      v.h = {0, 0, 0};
+      v.ff_sum = 0;
+      v.gathered.clear();
+      for (const ViewRequest& q : wanted[vi]) {
+        std::size_t k = *find_cached(v, q.source, q.s);
+        v.gathered.push_back(k);
+        const PointLink& pl = v.cache[k];
+        Rgb bs = m_meshes[static_cast<std::size_t>(q.source)].b_of(q.s);
+        for (std::size_t c = 0; c < 3; ++c) v.h[c] += pl.ff * bs[c];
+        v.ff_sum += pl.ff;
+      }
+      for (std::size_t c = 0; c < 3; ++c) {
+        v.b[c] = m.emission[c] + m.rho[c] * v.h[c];
+        change = std::max(change, std::abs(v.b[c] - v.b_previous[c]));
+        b_max = std::max(b_max, v.b[c]);
+      }
+    }
+    pull_all();
+    return b_max > 0 ? change / b_max : 0;
+  }
+
+  static std::optional<std::size_t> find_cached(const Vertex& v, int source, NodeId s) {
+    for (std::size_t k = 0; k < v.cache.size(); ++k)
+      if (v.cache[k].source == source && v.cache[k].s == s) return k;
+    return std::nullopt;
+  }
+
+  /// Pull (Fig. 12): every node's radiosity, the area-weighted mean of its leaves' corner means.
+  void pull_all() {
+    for (PolygonMesh& m : m_meshes) {
+      VertexField<Real> f(m.h.vertex_count(), 3);
+      for (VertexId v = 0; v < m.h.vertex_count(); ++v)
+        for (std::size_t c = 0; c < 3; ++c) f.at(v, c) = m_vertices[static_cast<std::size_t>(m.vertex[v])].b[c];
+      m.node_b = pull(m.h, f);
+    }
+  }
+
+  // --- Refinement (paper sec. 5, 6.3) -------------------------------------------------------
+
+  /// Display value (Ward's operator, ε_percep units) of a radiosity difference ρ ⊙ ΔB.
+  double visible(const Rgb& rho, const Rgb& b, double ff) const {
+    Rgb radiance;
+    for (std::size_t c = 0; c < 3; ++c) radiance[c] = rho[c] * b[c] * ff / std::numbers::pi;
+    return m_tone->display_value(m_tone->luminance(radiance));
+  }
+
+  /// Unoccluded point form factor from x (on the receiver) to a source node, in double.
+  double unoccluded(const PolygonMesh& rec, const Vec3& x, const PolygonMesh& src, NodeId s) const {
+    Element e = element(src, s);
+    std::vector<Vec3> pts;
+    for (const Point_3& p : e.points) pts.push_back(to_vec(p));
+    // contour_form_factor_real takes at most 8 vertices: fan a larger (convex) element, the
+    // contour integral being additive over the fan's triangles
+    if (pts.size() <= 8) return contour_form_factor_real(pts, src.unit_normal, x, rec.unit_normal);
+    double f = 0;
+    for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+      std::array<Vec3, 3> t{pts[0], pts[k], pts[k + 1]};
+      f += contour_form_factor_real(t, src.unit_normal, x, rec.unit_normal);
+    }
+    return f;
+  }
+
+  /// Whether a polygon's own emission already shows as full white in every channel: then nothing
+  /// it receives can change what is seen, and its links are not refined.
+  bool saturated(const PolygonMesh& m) const {
+    Rgb radiance{m.emission[0] / std::numbers::pi, m.emission[1] / std::numbers::pi, m.emission[2] / std::numbers::pi};
+    Rgb shown = m_tone->display_unclamped(radiance);
+    return std::min({shown[0], shown[1], shown[2]}) >= 1;
+  }
+
+  enum class Split { none, receiver, source };
+
+  /// The perceptual oracle for one link (paper sec. 6.3): the disk-disk estimate prunes; the
+  /// radiometric oracle compares the unoccluded form factor at the centre and edge midpoints with
+  /// its linear interpolation; the minimal visibility oracle refines a link that something may
+  /// block if its unoccluded transfer is visible; a subdivided source whose children differ
+  /// visibly is refined.
+  Split oracle(const Link& l) const {
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
+    const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
+    if (saturated(rec)) return Split::none;
+    Rgb bs = src.b_of(l.s);
+    const auto& rc = rec.h.corners(l.r);
+    std::array<Vec3, 3> corner;
+    for (std::size_t k = 0; k < 3; ++k) corner[k] = to_vec(rec.lifted[rc[k]]);
+    Vec3 centre;
+    for (std::size_t i = 0; i < 3; ++i) centre[i] = (corner[0][i] + corner[1][i] + corner[2][i]) / 3;
+    double area_r = rec.area(l.r);
+    double area_s = l.s == src.h.root() ? m_scene.polygons[static_cast<std::size_t>(src.index)].area : src.area(l.s);
+    // Disk-disk estimate [HSA91] between the centres
+    Element se = element(src, l.s);
+    Vec3 sc{0, 0, 0};
+    for (const Point_3& p : se.points)
+      for (std::size_t i = 0; i < 3; ++i) sc[i] += to_real(p.x) * (i == 0) + to_real(p.y) * (i == 1) + to_real(p.z) * (i == 2);
+    for (double& x : sc) x /= static_cast<double>(se.points.size());
+    Vec3 d{sc[0] - centre[0], sc[1] - centre[1], sc[2] - centre[2]};
+    double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r = std::sqrt(r2);
+    double cos_r = std::max(0.0, (d[0] * rec.unit_normal[0] + d[1] * rec.unit_normal[1] + d[2] * rec.unit_normal[2]) / r);
+    double cos_s = std::max(0.0, -(d[0] * src.unit_normal[0] + d[1] * src.unit_normal[1] + d[2] * src.unit_normal[2]) / r);
+    double disk = area_s * cos_r * cos_s / (std::numbers::pi * r2 + area_s);
+    // Near (or touching) pairs: the disk formula's cosines at the centres say little
+    bool near = r2 < 4 * (area_r + area_s);
+    if (!near && visible(rec.rho, bs, disk) < m_o.eps) return Split::none;
+    bool can_split_r = area_r / 4 >= m_min_area && rec.h.level(l.r) < 16;
+    if (can_split_r) {
+      // Radiometric oracle: centre and edge midpoints against the interpolated corners
+      std::array<double, 3> fc;
+      for (std::size_t k = 0; k < 3; ++k) fc[k] = unoccluded(rec, corner[k], src, l.s);
+      double worst = std::abs(unoccluded(rec, centre, src, l.s) - (fc[0] + fc[1] + fc[2]) / 3);
+      for (std::size_t k = 0; k < 3; ++k) {
+        Vec3 mid;
+        for (std::size_t i = 0; i < 3; ++i) mid[i] = (corner[k][i] + corner[(k + 1) % 3][i]) / 2;
+        worst = std::max(worst, std::abs(unoccluded(rec, mid, src, l.s) - (fc[k] + fc[(k + 1) % 3]) / 2));
+      }
+      if (visible(rec.rho, bs, worst) > m_o.eps) return Split::receiver;
+      // Minimal visibility oracle: something may block, and what it could hide is visible
+      if (!l.blockers.empty() && visible(rec.rho, bs, std::max(unoccluded(rec, centre, src, l.s), disk)) > m_o.eps)
+        return Split::receiver;
+    }
+    // Source refinement: the source was subdivided by another exchange and its parts differ
+    const auto& kids = src.h.children(l.s);
+    if (!kids.empty()) {
+      Rgb spread{0, 0, 0};
+      for (NodeId k : kids) {
+        Rgb bk = src.b_of(k);
+        for (std::size_t c = 0; c < 3; ++c) spread[c] = std::max(spread[c], std::abs(bk[c] - bs[c]));
+      }
+      double f = std::max(disk, unoccluded(rec, centre, src, l.s));
+      if (visible(rec.rho, spread, f) > m_o.eps) return Split::source;
+    }
+    return Split::none;
+  }
+
+  /// One round of refineLinks (Fig. 14, 22): decide every link, subdivide the receivers asked
+  /// for (a regular split at the edge midpoints, sec. 6.2), move the links to the children, and
+  /// re-home the links whose nodes a retriangulation replaced. Returns the links refined.
+  std::uint64_t refine() {
+    std::vector<std::pair<int, Split>> decisions;
+    for (std::size_t l = 0; l < m_links.size(); ++l) {
+      if (!m_links[l].alive) continue;
+      Split s = oracle(m_links[l]);
+      if (s != Split::none) decisions.emplace_back(static_cast<int>(l), s);
+    }
+    // Subdivide the receiver nodes, polygon by polygon
+    std::map<int, std::set<NodeId>> subdivide;
+    for (const auto& [l, s] : decisions)
+      if (s == Split::receiver) subdivide[m_links[static_cast<std::size_t>(l)].receiver].insert(m_links[static_cast<std::size_t>(l)].r);
+    for (auto& [mi, nodes] : subdivide) {
+      PolygonMesh& m = m_meshes[static_cast<std::size_t>(mi)];
+      for (NodeId n : nodes) {
+        if (!m.h.is_alive(n) || !m.h.is_leaf(n)) continue;
+        std::array<Point_2, 3> c = m.corners_2d(n);
+        for (std::size_t k = 0; k < 3; ++k) {
+          if (!m.h.is_alive(n)) break;
+          Point_2 mid{(c[k].x + c[(k + 1) % 3].x) / 2, (c[k].y + c[(k + 1) % 3].y) / 2};
+          m.h.insert_point(mid, Provenance{ProvenanceKind::grid, {}}, n);
+        }
+      }
+      add_new_vertices(m);
+    }
+    // Move the refined links to the children
+    for (const auto& [l, s] : decisions) {
+      Link link = m_links[static_cast<std::size_t>(l)];
+      if (!link.alive) continue;
+      const HierarchicalTriangulation& rh = m_meshes[static_cast<std::size_t>(link.receiver)].h;
+      const HierarchicalTriangulation& sh = m_meshes[static_cast<std::size_t>(link.source)].h;
+      if (!rh.is_alive(link.r) || !sh.is_alive(link.s)) continue; // re-homed below
+      std::vector<NodeId> kids = s == Split::receiver ? rh.children(link.r) : sh.children(link.s);
+      if (kids.empty()) continue;
+      kill(l);
+      ++(s == Split::receiver ? m_stats.receiver_refinements : m_stats.source_refinements);
+      for (NodeId k : kids) {
+        if (s == Split::receiver) add_link(link.receiver, k, link.source, link.s, &link.blockers);
+        else add_link(link.receiver, link.r, link.source, k, &link.blockers);
+      }
+    }
+    rehome_dead_links();
+    pull_all(); // the new nodes' radiosity, from their vertices' interpolated values
+    return decisions.size();
+  }
+
+  void kill(int l) {
+    Link& link = m_links[static_cast<std::size_t>(l)];
+    link.alive = false;
+    auto& at = m_meshes[static_cast<std::size_t>(link.receiver)].links_at[link.r];
+    at.erase(std::remove(at.begin(), at.end(), l), at.end());
+  }
+
+  /// The live children of a dead node's parent that share interior with it: what now covers it.
+  static std::vector<NodeId> replacements(const PolygonMesh& m, NodeId dead) {
+    std::vector<NodeId> out;
+    std::optional<NodeId> parent = m.h.parent(dead);
+    if (!parent) return out;
+    std::array<Point_2, 3> d = m.corners_2d(dead);
+    for (NodeId c : m.h.children(*parent))
+      if (interiors_meet(d, m.corners_2d(c))) out.push_back(c);
+    return out;
+  }
+
+  /// Anchoring retriangulates a node whose children are all leaves, replacing some of them: a
+  /// link at a replaced node goes to the new nodes covering it (receiver or source side).
+  void rehome_dead_links() {
+    for (std::size_t l = 0; l < m_links.size(); ++l) {
+      Link link = m_links[l];
+      if (!link.alive) continue;
+      const PolygonMesh& rm = m_meshes[static_cast<std::size_t>(link.receiver)];
+      const PolygonMesh& sm = m_meshes[static_cast<std::size_t>(link.source)];
+      bool r_dead = !rm.h.is_alive(link.r), s_dead = !sm.h.is_alive(link.s);
+      if (!r_dead && !s_dead) continue;
+      kill(static_cast<int>(l));
+      std::vector<NodeId> rs = r_dead ? replacements(rm, link.r) : std::vector<NodeId>{link.r};
+      std::vector<NodeId> ss = s_dead ? replacements(sm, link.s) : std::vector<NodeId>{link.s};
+      for (NodeId r : rs)
+        for (NodeId s : ss) add_link(link.receiver, r, link.source, s, nullptr); // the new nodes may reach past the old
+    }
+  }
+
+  // --- Outputs ------------------------------------------------------------------------------
+
+  SolutionMesh solution_mesh() const {
+    SolutionMesh out;
+    for (const PolygonMesh& m : m_meshes) {
+      std::vector<int> index(m.h.vertex_count(), -1);
+      bool emitter = mean(m.emission) > 0;
+      for (NodeId leaf : m.h.leaves()) {
+        std::array<int, 3> tri;
+        const auto& c = m.h.corners(leaf);
+        for (std::size_t k = 0; k < 3; ++k) {
+          if (index[c[k]] < 0) {
+            index[c[k]] = static_cast<int>(out.positions.size());
+            const Vertex& v = m_vertices[static_cast<std::size_t>(m.vertex[c[k]])];
+            Vec3 p = to_vec(v.p);
+            out.positions.push_back({p[0], p[1], p[2]});
+            out.radiance.push_back({v.b[0] / std::numbers::pi, v.b[1] / std::numbers::pi, v.b[2] / std::numbers::pi});
+          }
+          tri[k] = index[c[k]];
+        }
+        out.triangles.push_back(tri);
+        out.triangle_polygon.push_back(m_scene.polygons[static_cast<std::size_t>(m.index)].number);
+        out.triangle_level.push_back(m.h.level(leaf));
+        out.triangle_emitter.push_back(emitter);
+      }
+    }
+    return out;
+  }
+
+  void energy(VdhrResult& out) const;
+  void effects(VdhrResult& out) const;
+  void count(VdhrResult& out) const;
+
+  const Scene& m_scene;
+  VdhrOptions m_o;
+  VdhrProgress m_progress;
+  ExactViewer m_viewer;
+  ShaftCuller m_shafts;
+  std::vector<PolygonMesh> m_meshes;
+  std::vector<Vertex> m_vertices;
+  std::vector<Link> m_links;
+  std::optional<ToneMap> m_tone;
+  double m_total_area = 0, m_min_area = 0;
+  double m_seconds_lists = 0, m_seconds_views = 0; ///< inside the phases: blocker lists, views
+  bool m_reflects = false;
+  VdhrStats m_stats;
+};
+
+void Solver::energy(VdhrResult& out) const {
+  // Over every leaf, B and H linear between the corners: emitted E·A, absorbed (1-ρ)·H̄·A; the
+  // power arriving anywhere is Σ H̄·A, so what left the surfaces and arrived nowhere escaped.
+  double arrived[3] = {0, 0, 0}, left[3] = {0, 0, 0};
+  for (const PolygonMesh& m : m_meshes)
+    for (NodeId leaf : m.h.leaves()) {
+      double a = m.area(leaf);
+      const auto& c = m.h.corners(leaf);
+      for (std::size_t k = 0; k < 3; ++k) {
+        double h = 0, b = 0;
+        for (VertexId v : c) {
+          h += m_vertices[static_cast<std::size_t>(m.vertex[v])].h[k] / 3;
+          b += m_vertices[static_cast<std::size_t>(m.vertex[v])].b_previous[k] / 3;
+        }
+        out.emitted_rgb[k] += m.emission[k] * a;
+        out.absorbed_rgb[k] += (1 - m.rho[k]) * h * a;
+        arrived[k] += h * a;
+        left[k] += b * a;
+      }
+      // A_r F_rs from the corners' point form factors, per source polygon
+      std::map<int, double> f;
+      for (VertexId v : c) {
+        const Vertex& x = m_vertices[static_cast<std::size_t>(m.vertex[v])];
+        for (std::size_t k : x.gathered) f[x.cache[k].source] += x.cache[k].ff / 3;
+      }
+      for (const auto& [s, value] : f) out.area_form_factors[{m.index, s}] += a * value;
+    }
+  // Receivers that reflect nothing do not gather (nothing they receive can be seen), so what
+  // they absorb counts as escaped here
+  for (std::size_t k = 0; k < 3; ++k) out.escaped_rgb[k] = std::max(0.0, left[k] - arrived[k]);
+  out.energy.emitted_w = mean(out.emitted_rgb);
+  out.energy.absorbed_w = mean(out.absorbed_rgb);
+  out.energy.escaped_w = mean(out.escaped_rgb);
+}
+
+void Solver::effects(VdhrResult& out) const {
+  const VdhrStats& s = m_stats;
+  out.effects.push_back({"transfers between polygons facing each other", true, s.pairs_facing, "both fronts see each other"});
+  out.effects.push_back({"transfers between polygons facing away", false, s.pairs_facing_away,
+                         "exact plane test: no point of one is in front of the other"});
+  out.effects.push_back({"transfers to polygons that reflect nothing", false, s.pairs_black_receiver,
+                         "Kd = 0: the receiver's radiosity is its emission whatever arrives"});
+  out.effects.push_back({"occlusion in views at vertices", true, s.views - s.views_unoccluded,
+                         "a polygon of the link's complete blocker list hides part of the source element"});
+  out.effects.push_back({"occlusion in views at vertices", false, s.views_unoccluded,
+                         "nothing hides the source element (empty blocker list, or no listed polygon cuts the view): unoccluded form factor"});
+  out.effects.push_back({"interreflection", m_reflects, static_cast<std::uint64_t>(s.iterations),
+                         m_reflects ? "surfaces reflect light (Kd > 0): gathered to convergence"
+                                    : "no surface reflects light (every Kd is 0): emission only"});
+}
+
+void Solver::count(VdhrResult& out) const {
+  VdhrStats& s = out.stats;
+  for (const Link& l : m_links) s.polygon_polygon_links += l.alive;
+  for (const Vertex& v : m_vertices) s.point_polygon_links += v.gathered.size();
+  s.vertices = m_vertices.size();
+  for (const PolygonMesh& m : m_meshes) s.leaves += m.h.leaves().size();
+  for (const Vertex& v : m_vertices) {
+    const PolygonMesh& m = m_meshes[static_cast<std::size_t>(v.mesh)];
+    VdhrVertex r;
+    r.polygon = v.mesh;
+    r.id = v.id;
+    r.position = v.p;
+    r.provenance = m.h.vertex(v.id).provenance;
+    r.radiosity = v.b;
+    r.irradiance = v.h;
+    r.form_factor_sum = v.ff_sum;
+    r.sources = v.gathered.size();
+    out.vertices.push_back(std::move(r));
+  }
+}
+
+VdhrResult Solver::run() {
+  VdhrResult out;
+  auto t0 = Clock::now();
+  auto lap = [&](const std::string& phase) {
+    auto now = Clock::now();
+    m_stats.timings.emplace_back(phase, std::chrono::duration<double>(now - t0).count());
+    t0 = now;
+  };
+  auto say = [&](const std::string& line) {
+    if (m_progress) m_progress(line);
+  };
+  build_meshes();
+  m_min_area = m_o.min_area * m_total_area;
+  for (const PolygonMesh& m : m_meshes) m_reflects = m_reflects || mean(m.rho) > 0;
+  pull_all();
+  initial_links();
+  lap("initial_links");
+
+  // Coarse lighting (paper sec. 4.1): gathers at the original vertices
+  int passes = m_reflects ? m_o.coarse_passes : 1;
+  double change = 0;
+  for (int k = 0; k < passes; ++k) change = gather();
+  lap("coarse_lighting");
+  say("vdhr coarse lighting: " + std::to_string(m_vertices.size()) + " vertices, " + std::to_string(m_stats.views) + " views");
+
+  m_stats.stop_reason = m_reflects ? "the iteration limit was reached" : "no surface reflects light: nothing to refine";
+  for (int it = 1; m_reflects && it <= m_o.max_iterations; ++it) {
+    m_tone = ToneMap::for_solution(solution_mesh(), m_o.tone);
+    std::uint64_t refined = refine();
+    change = gather();
+    m_stats.iterations = it;
+    m_stats.last_change = change;
+    lap("iteration_" + std::to_string(it));
+    std::ostringstream os;
+    os << "vdhr iteration " << it << ": " << m_vertices.size() << " vertices, " << refined << " links refined, "
+       << m_stats.views << " views, change " << change;
+    say(os.str());
+    if (refined == 0 && change < m_o.tolerance) {
+      m_stats.converged = true;
+      std::ostringstream why;
+      why << "converged: no link refined and the largest vertex change " << change << " is below the tolerance " << m_o.tolerance;
+      m_stats.stop_reason = why.str();
+      break;
+    }
+  }
+  m_stats.last_change = change;
+  m_stats.timings.emplace_back("of_which.blocker_lists", m_seconds_lists);
+  m_stats.timings.emplace_back("of_which.views", m_seconds_views);
+  out.mesh = solution_mesh();
+  energy(out);
+  effects(out);
+  out.stats = m_stats;
+  count(out);
+  lap("output_mesh");
+  out.stats.timings = m_stats.timings;
+  return out;
+}
+
+} // namespace
+
+VdhrResult solve_vdhr(const Scene& scene, const VdhrOptions& o, const VdhrProgress& progress) {
+  if (!(o.eps > 0) || !std::isfinite(o.eps)) throw std::invalid_argument("--eps must be a positive number");
+  if (!(o.min_area > 0 && o.min_area < 1)) throw std::invalid_argument("--min-area must lie in (0, 1)");
+  if (!(o.tolerance > 0) || !std::isfinite(o.tolerance)) throw std::invalid_argument("--tolerance must be positive");
+  if (o.max_iterations < 0) throw std::invalid_argument("--max-iterations must not be negative");
+  if (o.coarse_passes < 1) throw std::invalid_argument("coarse passes must be at least 1");
+  if (o.threads < 1) throw std::invalid_argument("--threads must be at least 1");
+  Solver solver(scene, o, progress);
+  return solver.run();
+}
+
+} // namespace penumbra

@@ -1,0 +1,158 @@
+// The paper's solver against what mathematics and independent methods say: the first bounce at
+// the original vertices equals the exact method's form factors times the emitted radiosity; the
+// same solution on any number of threads; every vertex on its polygon with a valid provenance;
+// energy balance and reciprocity; effects skipped where nothing reflects.
+#include "penumbra/formfactor/point_query.hpp"
+#include "penumbra/radiosity/vdhr.hpp"
+#include "penumbra/scene/cornell_box.hpp"
+#include "penumbra/scene/obj_loader.hpp"
+
+#include <catch2/catch.hpp>
+
+#include "support/build_kind.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+using namespace penumbra;
+
+namespace {
+
+/// Coarse settings that converge in seconds (the sanitizer build: fewer iterations).
+VdhrOptions quick() {
+  VdhrOptions o;
+  o.min_area = 1e-2;
+  o.eps = 0.05;
+  o.max_iterations = test::sanitized_build ? 2 : 6;
+  return o;
+}
+
+} // namespace
+
+TEST_CASE("vdhr: the first bounce at the Cornell box's original vertices is ρ Σ_s F(v, s) π Ke(s) of the exact method",
+          "[radiosity][vdhr][cornell]") {
+  Scene scene = cornell_box();
+  VdhrOptions o;
+  o.coarse_passes = 1;
+  o.max_iterations = 0;
+  VdhrResult r = solve_vdhr(scene, o);
+  FormFactorQueries q(scene);
+  std::vector<int> emitters = scene.emitters();
+  REQUIRE_FALSE(emitters.empty());
+  std::set<int> emitter_numbers;
+  for (int e : emitters) emitter_numbers.insert(scene.polygons[static_cast<std::size_t>(e)].number);
+  int checked = 0, lit = 0;
+  for (const VdhrVertex& v : r.vertices) {
+    CHECK(v.provenance.kind == ProvenanceKind::original);
+    const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
+    const Material& m = scene.materials[static_cast<std::size_t>(poly.material)];
+    std::array<double, 3> expected{0, 0, 0};
+    for (int number : emitter_numbers) {
+      if (number == poly.number) continue;
+      PointFormFactor f = q.evaluate(number, ReceiverPoint{v.position, poly.normal}, FormFactorMethod{});
+      int part = q.parts_of(number).front();
+      const Material& em = scene.materials[static_cast<std::size_t>(scene.polygons[static_cast<std::size_t>(part)].material)];
+      for (std::size_t c = 0; c < 3; ++c) expected[c] += m.kd[c] * f.value.value * std::numbers::pi * em.ke[c];
+    }
+    for (std::size_t c = 0; c < 3; ++c) {
+      double bounce = v.radiosity[c] - std::numbers::pi * m.ke[c];
+      INFO("polygon " << poly.number << " vertex " << to_string(v.position) << " channel " << c << ": " << bounce << " vs "
+                      << expected[c]);
+      CHECK(std::abs(bounce - expected[c]) <= 1e-12 * std::max(1.0, expected[c]));
+    }
+    lit += expected[0] > 0;
+    ++checked;
+  }
+  CHECK(checked >= 40);
+  CHECK(lit >= 10); // the floor, walls and blocks see the light from most original vertices
+}
+
+TEST_CASE("vdhr: the same solution on one thread and on two", "[radiosity][vdhr][cornell]") {
+  Scene scene = cornell_box();
+  VdhrOptions o = quick();
+  o.max_iterations = 2;
+  o.threads = 1;
+  VdhrResult one = solve_vdhr(scene, o);
+  o.threads = 2;
+  VdhrResult two = solve_vdhr(scene, o);
+  REQUIRE(one.vertices.size() == two.vertices.size());
+  CHECK(one.vertices.size() > 66); // refined beyond the original vertices
+  for (std::size_t i = 0; i < one.vertices.size(); ++i) {
+    CHECK(one.vertices[i].position == two.vertices[i].position);
+    CHECK(one.vertices[i].radiosity == two.vertices[i].radiosity);
+  }
+  CHECK(one.stats.views == two.stats.views);
+  CHECK(one.stats.polygon_polygon_links == two.stats.polygon_polygon_links);
+}
+
+TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[radiosity][vdhr][cornell]") {
+  Scene scene = cornell_box();
+  VdhrResult r = solve_vdhr(scene, quick());
+  int grid = 0;
+  for (const VdhrVertex& v : r.vertices) {
+    const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
+    std::vector<Point_3> pts = scene.points_of(poly);
+    INFO("polygon " << poly.number << " vertex " << to_string(v.position));
+    CHECK(sgn(dot(poly.normal, v.position - pts[0])) == 0); // exactly on the plane
+    bool corner = std::find(pts.begin(), pts.end(), v.position) != pts.end();
+    if (v.provenance.kind == ProvenanceKind::original) CHECK(corner);
+    else {
+      CHECK(v.provenance.kind == ProvenanceKind::grid);
+      CHECK_FALSE(corner);
+      ++grid;
+    }
+    for (double b : v.radiosity) CHECK(std::isfinite(b));
+  }
+  CHECK(grid > 0);
+  CHECK(r.mesh.triangles.size() == r.stats.leaves);
+}
+
+TEST_CASE("vdhr: energy balance at convergence on the Cornell box", "[radiosity][vdhr][cornell]") {
+  if (test::sanitized_build) return; // converging takes the optimised build's speed
+  Scene scene = cornell_box();
+  VdhrOptions o = quick();
+  o.max_iterations = 40;
+  VdhrResult r = solve_vdhr(scene, o);
+  INFO(r.stats.stop_reason);
+  CHECK(r.stats.converged);
+  double balance = r.energy.balance_w() / r.energy.emitted_w;
+  INFO("emitted " << r.energy.emitted_w << " absorbed " << r.energy.absorbed_w << " escaped " << r.energy.escaped_w);
+  CHECK(std::abs(balance) < 0.02);
+  CHECK(r.energy.escaped_w > 0); // the box is open at the front
+}
+
+TEST_CASE("vdhr: where nothing reflects, one gather of emission and no refinement", "[radiosity][vdhr][effects]") {
+  std::string obj = "mtllib m.mtl\nusemtl light\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\nf 1 4 3 2\n"
+                    "usemtl black\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 5 6 7 8\n";
+  MtlResolver mtl = [](const std::string& n) -> std::optional<std::string> {
+    if (n != "m.mtl") return std::nullopt;
+    return std::string("newmtl light\nKd 0 0 0\nKe 1 1 1\nnewmtl black\nKd 0 0 0\n");
+  };
+  LoadResult lr = load_obj_text(obj, "black.obj", mtl);
+  REQUIRE(lr.scene);
+  VdhrResult r = solve_vdhr(*lr.scene, VdhrOptions{});
+  CHECK(r.stats.iterations == 0);
+  CHECK(r.stats.views == 0);
+  CHECK(r.stats.pairs_black_receiver == 2);
+  for (const VdhrVertex& v : r.vertices) CHECK(v.radiosity[0] == (v.polygon == 0 ? std::numbers::pi : 0.0));
+  bool said = false;
+  for (const EffectDecision& e : r.effects) said = said || (e.name == "interreflection" && !e.simulated);
+  CHECK(said);
+}
+
+TEST_CASE("vdhr: absurd options are refused", "[radiosity][vdhr]") {
+  Scene scene = cornell_box();
+  auto refused = [&](auto change) {
+    VdhrOptions o;
+    change(o);
+    CHECK_THROWS_AS(solve_vdhr(scene, o), std::invalid_argument);
+  };
+  refused([](VdhrOptions& o) { o.eps = 0; });
+  refused([](VdhrOptions& o) { o.eps = std::nan(""); });
+  refused([](VdhrOptions& o) { o.min_area = 1; });
+  refused([](VdhrOptions& o) { o.tolerance = -1; });
+  refused([](VdhrOptions& o) { o.max_iterations = -1; });
+  refused([](VdhrOptions& o) { o.coarse_passes = 0; });
+  refused([](VdhrOptions& o) { o.threads = 0; });
+}
