@@ -7,6 +7,7 @@
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/scene/adjacency.hpp"
+#include "penumbra/scene/point_location.hpp"
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/skeleton/point_view.hpp"
 
@@ -85,17 +86,7 @@ std::vector<VisibleRegion> FormFactorQueries::regions(int source_number, const P
 }
 
 std::vector<int> FormFactorQueries::polygons_containing(const Point_3& p) const {
-  std::vector<int> out;
-  for (std::size_t i = 0; i < m_scene->polygons.size(); ++i) {
-    const Polygon& poly = m_scene->polygons[i];
-    std::vector<Point_3> pts = m_scene->points_of(poly);
-    if (sgn(dot(poly.normal, p - pts[0])) != 0) continue;
-    int axis = dominant_axis(poly.normal);
-    std::vector<Point_2> flat;
-    for (const Point_3& v : pts) flat.push_back(project(v, axis, false));
-    if (bounded_side(flat, project(p, axis, false)) != BoundedSide::outside) out.push_back(static_cast<int>(i));
-  }
-  return out;
+  return penumbra::polygons_containing(*m_scene, p);
 }
 
 std::vector<UpdatedView> FormFactorQueries::updated_regions(int source_number, const Point_3& p, int receiver) const {

@@ -35,15 +35,9 @@ struct SourceTriangles {
   double area = 0; ///< the polygon's area (Polygon::area, from the exact value)
 };
 
-/// Ear-clip a scene polygon in the coordinate plane its normal dominates (exact, so valid polygons
-/// always succeed), as index triples into its vertex list.
+/// A scene polygon's triangles (the loader guarantees planar simple polygons, so this succeeds).
 std::vector<std::array<int, 3>> triangulate(const std::vector<Point_3>& pts, const Vector_3& normal) {
-  const int axis = dominant_axis(normal);
-  const Rational& c = axis == 0 ? normal.x : (axis == 1 ? normal.y : normal.z);
-  std::vector<Point_2> flat;
-  flat.reserve(pts.size());
-  for (const Point_3& q : pts) flat.push_back(project(q, axis, sgn(c) < 0));
-  std::optional<std::vector<std::array<int, 3>>> tris = internal::ear_clip(flat);
+  std::optional<std::vector<std::array<int, 3>>> tris = internal::triangulate_planar(pts, normal);
   if (!tris) throw std::invalid_argument("RayCaster: a polygon could not be triangulated");
   return *tris;
 }

@@ -65,4 +65,14 @@ std::optional<std::vector<std::array<int, 3>>> ear_clip(const std::vector<Point_
   return out;
 }
 
+std::optional<std::vector<std::array<int, 3>>> triangulate_planar(const std::vector<Point_3>& points,
+                                                                  const Vector_3& normal) {
+  const int axis = dominant_axis(normal);
+  const Rational& c = axis == 0 ? normal.x : (axis == 1 ? normal.y : normal.z);
+  std::vector<Point_2> flat;
+  flat.reserve(points.size());
+  for (const Point_3& q : points) flat.push_back(project(q, axis, sgn(c) < 0));
+  return ear_clip(flat);
+}
+
 } // namespace penumbra::internal

@@ -23,4 +23,11 @@ enum class EarClipping {
 std::optional<std::vector<std::array<int, 3>>> ear_clip(const std::vector<Point_2>& polygon,
                                                         EarClipping kind = EarClipping::simple);
 
+/// Triangulate a planar simple 3D polygon (a scene polygon's points, counter-clockwise about
+/// `normal`) by ear_clip in the coordinate plane its normal dominates, flipped so that the projection
+/// keeps the polygon's orientation; index triples into `points`. Exact. Returns nullopt where
+/// ear_clip does (the loader's polygons never do). Cost: as ear_clip.
+std::optional<std::vector<std::array<int, 3>>> triangulate_planar(const std::vector<Point_3>& points,
+                                                                  const Vector_3& normal);
+
 } // namespace penumbra::internal
