@@ -2,6 +2,7 @@
 
 #include "penumbra/scene/diagnostic.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -47,6 +48,25 @@ std::optional<Rational> decimal_field(std::string_view text, std::string* why) {
     return std::nullopt;
   }
   return std::nullopt;
+}
+
+std::optional<Rational> rational_field(std::string_view text, std::string* why) {
+  const std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) return decimal_field(text, why);
+  // P/Q: digits only, an optional sign on P, Q not zero
+  auto digits = [](std::string_view d) {
+    return !d.empty() && std::all_of(d.begin(), d.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  std::string_view num = text.substr(0, slash), den = text.substr(slash + 1);
+  const std::string_view unsigned_num = !num.empty() && (num[0] == '-' || num[0] == '+') ? num.substr(1) : num;
+  if (!digits(unsigned_num) || !digits(den) || std::all_of(den.begin(), den.end(), [](char c) { return c == '0'; })) {
+    if (why) *why = "'" + std::string(text) + "' is not a decimal number or a fraction P/Q";
+    return std::nullopt;
+  }
+  Rational q{mpz_class{std::string(unsigned_num)}, mpz_class{std::string(den)}};
+  q.canonicalize();
+  if (num[0] == '-') q = -q;
+  return q;
 }
 
 std::string read_file(const std::string& path, const std::string& what) {

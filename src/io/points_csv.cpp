@@ -26,15 +26,21 @@ std::optional<std::array<Rational, 3>> parse_triple(std::string_view text, std::
 
 namespace {
 
-/// Positions of the columns x, y, z, nx, ny, nz in a header that names all six once.
-std::optional<std::array<std::size_t, 6>> named_columns(const std::vector<std::string_view>& names) {
-  static const char* wanted[] = {"x", "y", "z", "nx", "ny", "nz"};
-  std::array<std::size_t, 6> at{};
-  for (std::size_t k = 0; k < 6; ++k) {
-    auto it = std::find(names.begin(), names.end(), std::string_view(wanted[k]));
-    if (it == names.end() || std::count(names.begin(), names.end(), std::string_view(wanted[k])) != 1)
-      return std::nullopt;
-    at[k] = static_cast<std::size_t>(it - names.begin());
+/// Positions of the columns x, y, z, nx, ny, nz in a header that names all six once; then those
+/// of exact_x, exact_y, exact_z if it names all three once (else the first three again).
+std::optional<std::array<std::size_t, 9>> named_columns(const std::vector<std::string_view>& names) {
+  static const char* wanted[] = {"x", "y", "z", "nx", "ny", "nz", "exact_x", "exact_y", "exact_z"};
+  auto find = [&](const char* name) -> std::optional<std::size_t> {
+    auto it = std::find(names.begin(), names.end(), std::string_view(name));
+    if (it == names.end() || std::count(names.begin(), names.end(), std::string_view(name)) != 1) return std::nullopt;
+    return static_cast<std::size_t>(it - names.begin());
+  };
+  std::array<std::size_t, 9> at{};
+  for (std::size_t k = 0; k < 9; ++k) {
+    std::optional<std::size_t> column = find(wanted[k]);
+    if (!column && k < 6) return std::nullopt;
+    if (!column) return std::array<std::size_t, 9>{at[0], at[1], at[2], at[3], at[4], at[5], at[0], at[1], at[2]};
+    at[k] = *column;
   }
   return at;
 }
@@ -46,8 +52,9 @@ std::vector<CsvPoint> parse_points_csv(std::string_view text, const std::string&
   std::vector<Diagnostic> problems;
   int line_no = 0;
   bool first_row = true;
-  std::array<std::size_t, 6> columns{0, 1, 2, 3, 4, 5}; ///< where x, y, z, nx, ny, nz are
-  std::size_t fields = 6;                               ///< fields a row has
+  std::array<std::size_t, 9> columns{0, 1, 2, 3, 4, 5, 0, 1, 2}; ///< where x, y, z, nx, ny, nz, and the exact position are
+  bool exact_columns = false;                                    ///< the position from exact_x, exact_y, exact_z
+  std::size_t fields = 6;                                        ///< fields a row has
   while (!text.empty()) {
     // Next physical line
     std::size_t k = text.find('\n');
@@ -64,8 +71,8 @@ std::vector<CsvPoint> parse_points_csv(std::string_view text, const std::string&
                   });
     first_row = false;
     if (header) {
-      std::optional<std::array<std::size_t, 6>> named = named_columns(parts);
-      if (named) columns = *named, fields = parts.size();
+      std::optional<std::array<std::size_t, 9>> named = named_columns(parts);
+      if (named) columns = *named, fields = parts.size(), exact_columns = columns[6] != columns[0];
       continue;
     }
     std::array<Rational, 6> v;
@@ -76,7 +83,9 @@ std::vector<CsvPoint> parse_points_csv(std::string_view text, const std::string&
                 ? "a row needs six comma-separated numbers x,y,z,nx,ny,nz; this one has " + std::to_string(parts.size())
                 : "the row has " + std::to_string(parts.size()) + " fields, the header " + std::to_string(fields);
     for (std::size_t i = 0; ok && i < 6; ++i) {
-      std::optional<Rational> f = csv::decimal_field(parts[columns[i]], &why);
+      const bool exact = exact_columns && i < 3;
+      std::optional<Rational> f = exact ? csv::rational_field(parts[columns[i + 6]], &why)
+                                        : csv::decimal_field(parts[columns[i]], &why);
       if (!f)
         ok = false;
       else

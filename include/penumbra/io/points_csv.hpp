@@ -3,7 +3,9 @@
 // read exactly (as scene coordinates are). Blank lines and lines starting with '#' are skipped; a
 // first row that is not numeric is a header and is skipped too. A header that names the columns
 // x, y, z, nx, ny, nz among others (as `penumbra export-reference` writes) makes every row take
-// those six by name and have the header's field count.
+// those six by name and have the header's field count; where it also names exact_x, exact_y,
+// exact_z (export-reference's exact coordinates, decimals or fractions P/Q), the position is read
+// from those, so that a point exported on a polygon lies on it exactly.
 
 #include "penumbra/exact/point.hpp"
 #include "penumbra/scene/diagnostic.hpp"

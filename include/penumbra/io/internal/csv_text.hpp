@@ -20,6 +20,11 @@ std::vector<std::string_view> split(std::string_view s, char sep);
 /// infinite, beyond the range of a double).
 std::optional<Rational> decimal_field(std::string_view text, std::string* why);
 
+/// One exact rational field: a decimal (as decimal_field) or "P/Q" with P an optionally signed
+/// integer and Q a positive one, as `penumbra export-reference` writes exact coordinates; nullopt
+/// and a reason in *why otherwise.
+std::optional<Rational> rational_field(std::string_view text, std::string* why);
+
 /// Calls row(line_number, line) for each line of text that is neither blank nor a '#' comment,
 /// trimmed; stops early when row returns false. Line numbers are 1-based.
 template <class Row>
