@@ -28,7 +28,7 @@ penumbra_module(scene
           scene/diagnostic.cpp scene/scene.cpp scene/obj_loader.cpp scene/polygon_split.cpp
           scene/line_reader.cpp scene/scene_builder.cpp scene/load.cpp scene/mgf_loader.cpp scene/mgf_colour.cpp
           scene/affine.cpp
-          scene/adjacency.cpp scene/contacts.cpp scene/check.cpp
+          scene/adjacency.cpp scene/contacts.cpp scene/check.cpp scene/point_location.cpp
   DEPS penumbra_exact OpenMeshCore CGAL::CGAL)
 
 penumbra_module(io
@@ -55,7 +55,7 @@ penumbra_module(radiosity
   DEPS penumbra_exact penumbra_scene penumbra_view penumbra_formfactor penumbra_io)
 
 penumbra_module(render
-  SOURCES render/camera.cpp render/renderer.cpp
+  SOURCES render/camera.cpp render/renderer.cpp render/path_tracer.cpp
   DEPS penumbra_radiosity penumbra_io embree)
 
 penumbra_module(mesh
@@ -67,7 +67,7 @@ add_library(penumbra INTERFACE)
 target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
   penumbra_skeleton)
 
-add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp)
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp cli/reference.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

@@ -29,6 +29,7 @@ add_executable(penumbra_tests
   cli/test_ff.cpp
   cli/test_solve.cpp
   cli/test_solve_glb.cpp
+  cli/test_reference.cpp
   radiosity/test_hsa91.cpp
   regression/test_degenerate_scenes.cpp
   regression/test_closure.cpp
@@ -40,6 +41,7 @@ add_executable(penumbra_tests
   render/test_render.cpp
   render/test_scene_camera.cpp
   render/test_scene_renders.cpp
+  render/test_path_tracer.cpp
   mesh/test_hierarchical_triangulation.cpp
   mesh/test_push_pull.cpp
   mesh/test_mesh_export.cpp)

@@ -20,6 +20,7 @@ void register_skeleton(CLI::App& app, Outcome& outcome);
 void register_bench(CLI::App& app, Outcome& outcome);
 void register_export_reference(CLI::App& app, Outcome& outcome);
 void register_compare(CLI::App& app, Outcome& outcome);
+void register_reference(CLI::App& app, Outcome& outcome);
 
 /// A usage problem with an option's value, printed like a file diagnostic naming "penumbra
 /// <command>": throws InputError (exit 2).

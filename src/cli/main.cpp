@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   register_bench(app, outcome);
   register_export_reference(app, outcome);
   register_compare(app, outcome);
+  register_reference(app, outcome);
 
   try {
     app.parse(argc, argv);
