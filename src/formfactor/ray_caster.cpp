@@ -1,6 +1,6 @@
 #include "penumbra/formfactor/ray_caster.hpp"
 
-#include "penumbra/scene/internal/polygon_split.hpp"
+#include "penumbra/formfactor/internal/embree_scene.hpp"
 #include "penumbra/scene/scene.hpp"
 
 #include <embree3/rtcore.h>
@@ -17,7 +17,7 @@ namespace penumbra {
 
 namespace {
 
-using Vec = std::array<double, 3>;
+using internal::Vec;
 
 Vec to_vec(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 Vec to_vec(const Vector_3& v) { return {to_real(v.x), to_real(v.y), to_real(v.z)}; }
@@ -34,13 +34,6 @@ struct SourceTriangles {
   Vec unit_normal{};
   double area = 0; ///< the polygon's area (Polygon::area, from the exact value)
 };
-
-/// A scene polygon's triangles (the loader guarantees planar simple polygons, so this succeeds).
-std::vector<std::array<int, 3>> triangulate(const std::vector<Point_3>& pts, const Vector_3& normal) {
-  std::optional<std::vector<std::array<int, 3>>> tris = internal::triangulate_planar(pts, normal);
-  if (!tris) throw std::invalid_argument("RayCaster: a polygon could not be triangulated");
-  return *tris;
-}
 
 /// The occlusion filter's view of one query: which polygons' triangles to ignore. Embree hands the
 /// filter the context pointer, so the query data rides behind the RTCIntersectContext.
@@ -67,80 +60,29 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 } // namespace
 
 struct RayCaster::Impl {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  std::vector<int> triangle_polygon; ///< Embree primID -> index into Scene::polygons
+  explicit Impl(const Scene& scene) : embree(scene, occlusion_filter) {}
+  internal::EmbreeScene embree;
   std::vector<SourceTriangles> sources;
-
-  ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
-  }
-
-  void check(const char* what) const {
-    RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE)
-      throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(e) + ")");
-  }
 };
 
-RayCaster::RayCaster(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
+RayCaster::RayCaster(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {
+  // Lay every polygon's triangles end to end by area, for sampling
   Impl& m = *m_impl;
-  m.device = rtcNewDevice(nullptr);
-  if (!m.device) throw std::runtime_error("Embree: rtcNewDevice failed");
-
-  // Triangulate every polygon once: float vertices for Embree, double ones for sampling
-  std::vector<float> vertices;
-  std::vector<unsigned> indices;
   m.sources.reserve(scene.polygons.size());
   for (std::size_t pi = 0; pi < scene.polygons.size(); ++pi) {
-    const Polygon& poly = scene.polygons[pi];
-    const std::vector<Point_3> pts = scene.points_of(poly);
-    const std::vector<std::array<int, 3>> tris = triangulate(pts, poly.normal);
-    const unsigned base = static_cast<unsigned>(vertices.size() / 3);
-    std::vector<Vec> vs;
-    for (const Point_3& q : pts) {
-      vs.push_back(to_vec(q));
-      for (double c : vs.back()) vertices.push_back(static_cast<float>(c));
-    }
     SourceTriangles s;
     s.cumulative.push_back(0);
-    for (const std::array<int, 3>& t : tris) {
-      for (int k : t) indices.push_back(base + static_cast<unsigned>(k));
-      m.triangle_polygon.push_back(static_cast<int>(pi));
-      std::array<Vec, 3> tri = {vs[static_cast<std::size_t>(t[0])], vs[static_cast<std::size_t>(t[1])],
-                                vs[static_cast<std::size_t>(t[2])]};
+    for (const std::array<Vec, 3>& tri : m.embree.triangles()[pi]) {
       Vec c = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
       s.triangles.push_back(tri);
       s.cumulative.push_back(s.cumulative.back() + 0.5 * std::sqrt(dot(c, c)));
     }
-    Vec nn = to_vec(poly.normal);
+    Vec nn = to_vec(scene.polygons[pi].normal);
     double len = std::sqrt(dot(nn, nn));
     s.unit_normal = {nn[0] / len, nn[1] / len, nn[2] / len};
-    s.area = poly.area;
+    s.area = scene.polygons[pi].area;
     m.sources.push_back(std::move(s));
   }
-
-  // Build one Embree triangle mesh with an occlusion filter
-  m.scene = rtcNewScene(m.device);
-  rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
-  if (!indices.empty()) {
-    RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                            3 * sizeof(float), vertices.size() / 3));
-    unsigned* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                  3 * sizeof(unsigned), indices.size() / 3));
-    m.check("buffer allocation");
-    std::copy(vertices.begin(), vertices.end(), vb);
-    std::copy(indices.begin(), indices.end(), ib);
-    rtcSetGeometryOccludedFilterFunction(geom, occlusion_filter);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(m.scene, geom);
-    rtcReleaseGeometry(geom);
-  }
-  rtcCommitScene(m.scene);
-  m.check("scene build");
 }
 
 RayCaster::~RayCaster() = default;
@@ -153,23 +95,11 @@ bool RayCaster::occluded(const std::array<double, 3>& a, const std::array<double
                          int ignore_b) const {
   FilterContext fc;
   rtcInitIntersectContext(&fc.context);
-  fc.triangle_polygon = &m_impl->triangle_polygon;
+  fc.triangle_polygon = &m_impl->embree.triangle_polygon();
   fc.ignore_a = ignore_a;
   fc.ignore_b = ignore_b;
-  RTCRay ray;
-  ray.org_x = static_cast<float>(a[0]);
-  ray.org_y = static_cast<float>(a[1]);
-  ray.org_z = static_cast<float>(a[2]);
-  ray.dir_x = static_cast<float>(b[0] - a[0]);
-  ray.dir_y = static_cast<float>(b[1] - a[1]);
-  ray.dir_z = static_cast<float>(b[2] - a[2]);
-  ray.tnear = 0x1.0p-20f;
-  ray.tfar = 1.0f - 0x1.0p-20f;
-  ray.time = 0;
-  ray.mask = 0xFFFFFFFFu;
-  ray.id = 0;
-  ray.flags = 0;
-  rtcOccluded1(m_impl->scene, &fc.context, &ray);
+  RTCRay ray = internal::make_ray(a, sub(b, a), 0x1.0p-20f, 1.0f - 0x1.0p-20f);
+  rtcOccluded1(m_impl->embree.scene(), &fc.context, &ray);
   return ray.tfar < 0;
 }
 
@@ -189,7 +119,7 @@ RayEstimate RayCaster::estimate(int source, const Point_3& p, const Vector_3& n,
 
   FilterContext fc;
   rtcInitIntersectContext(&fc.context);
-  fc.triangle_polygon = &m.triangle_polygon;
+  fc.triangle_polygon = &m.embree.triangle_polygon();
   fc.ignore_a = source;
   fc.ignore_b = receiver;
 
@@ -238,20 +168,8 @@ RayEstimate RayCaster::estimate(int source, const Point_3& p, const Vector_3& n,
 
     // Cast the shadow ray
     if (visibility == Visibility::occluded) {
-      RTCRay ray;
-      ray.org_x = static_cast<float>(pd[0]);
-      ray.org_y = static_cast<float>(pd[1]);
-      ray.org_z = static_cast<float>(pd[2]);
-      ray.dir_x = static_cast<float>(d[0]);
-      ray.dir_y = static_cast<float>(d[1]);
-      ray.dir_z = static_cast<float>(d[2]);
-      ray.tnear = 0x1.0p-20f;
-      ray.tfar = 1.0f - 0x1.0p-20f;
-      ray.time = 0;
-      ray.mask = 0xFFFFFFFFu;
-      ray.id = 0;
-      ray.flags = 0;
-      rtcOccluded1(m.scene, &fc.context, &ray);
+      RTCRay ray = internal::make_ray(pd, d, 0x1.0p-20f, 1.0f - 0x1.0p-20f);
+      rtcOccluded1(m.embree.scene(), &fc.context, &ray);
       ++out.rays;
       if (ray.tfar < 0) {
         ++out.blocked;

@@ -1,8 +1,6 @@
 #include "penumbra/render/path_tracer.hpp"
 
-#include "penumbra/scene/internal/polygon_split.hpp"
-
-#include <embree3/rtcore.h>
+#include "penumbra/formfactor/internal/embree_scene.hpp"
 
 #include <algorithm>
 #include <array>
@@ -22,7 +20,8 @@ namespace penumbra {
 
 namespace {
 
-using Vec = std::array<double, 3>;
+using internal::make_ray;
+using internal::Vec;
 
 Vec to_vec(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 double dot(const Vec& a, const Vec& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -87,23 +86,6 @@ void ignore_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
-RTCRay make_ray(const Vec& org, const Vec& dir, float tnear, float tfar) {
-  RTCRay ray;
-  ray.org_x = static_cast<float>(org[0]);
-  ray.org_y = static_cast<float>(org[1]);
-  ray.org_z = static_cast<float>(org[2]);
-  ray.dir_x = static_cast<float>(dir[0]);
-  ray.dir_y = static_cast<float>(dir[1]);
-  ray.dir_z = static_cast<float>(dir[2]);
-  ray.tnear = tnear;
-  ray.tfar = tfar;
-  ray.time = 0;
-  ray.mask = 0xFFFFFFFFu;
-  ray.id = 0;
-  ray.flags = 0;
-  return ray;
-}
-
 /// An orthonormal basis (t, b) completing the unit vector n (Duff et al., JCGT 2017).
 std::array<Vec, 2> tangents(const Vec& n) {
   const double s = std::copysign(1.0, n[2]);
@@ -166,24 +148,12 @@ std::uint64_t point_seed(std::uint64_t seed, std::uint64_t index) {
 }
 
 struct PathTracer::Impl {
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  std::vector<int> triangle_polygon; ///< Embree primID -> index into Scene::polygons
-  std::vector<Surface> surfaces;     ///< per index into Scene::polygons
+  explicit Impl(const Scene& scene) : embree(scene, ignore_filter) {}
+  internal::EmbreeScene embree;
+  std::vector<Surface> surfaces; ///< per index into Scene::polygons
   std::vector<EmitterTriangle> emitters;
   double emitter_weight = 0; ///< W = Σ_e (Σ Ke_e)·area_e, the sum of the triangles' weights
   double near = 0;           ///< 2^-20 · the largest coordinate magnitude: where a back face at a ray's origin is ignored
-
-  ~Impl() {
-    if (scene) rtcReleaseScene(scene);
-    if (device) rtcReleaseDevice(device);
-  }
-
-  void check(const char* what) const {
-    RTCError e = rtcGetDeviceError(device);
-    if (e != RTC_ERROR_NONE)
-      throw std::runtime_error(std::string("Embree: ") + what + " failed (error " + std::to_string(e) + ")");
-  }
 
   bool occluded(const Vec& from, int from_polygon, const Vec& to, int to_polygon) const;
   int emitter_at(int polygon, const Vec& q) const;
@@ -191,73 +161,33 @@ struct PathTracer::Impl {
   Rgb path(const Vec& start, int polygon, std::mt19937_64& rng) const;
 };
 
-PathTracer::PathTracer(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
+PathTracer::PathTracer(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {
+  // Each polygon's material and plane in double; the emitter triangles by weight
   Impl& m = *m_impl;
-  m.device = rtcNewDevice(nullptr);
-  if (!m.device) throw std::runtime_error("Embree: rtcNewDevice failed");
-
-  // Triangulate every polygon once: float vertices for Embree, double ones for emitter sampling
-  std::vector<float> vertices;
-  std::vector<unsigned> indices;
   for (std::size_t pi = 0; pi < scene.polygons.size(); ++pi) {
     const Polygon& poly = scene.polygons[pi];
     const Material& mat = scene.materials[static_cast<std::size_t>(poly.material)];
-    const std::vector<Point_3> pts = scene.points_of(poly);
-    std::optional<std::vector<std::array<int, 3>>> tris = internal::triangulate_planar(pts, poly.normal);
-    if (!tris) throw std::invalid_argument("PathTracer: a polygon could not be triangulated");
-    const unsigned base = static_cast<unsigned>(vertices.size() / 3);
-    std::vector<Vec> vs;
-    for (const Point_3& q : pts) {
-      vs.push_back(to_vec(q));
-      for (double c : vs.back()) {
-        vertices.push_back(static_cast<float>(c));
-        m.near = std::max(m.near, 0x1.0p-20 * std::abs(c));
-      }
-    }
+    const std::vector<std::array<Vec, 3>>& tris = m.embree.triangles()[pi];
+    for (const std::array<Vec, 3>& t : tris)
+      for (const Vec& v : t)
+        for (double c : v) m.near = std::max(m.near, 0x1.0p-20 * std::abs(c));
     Surface f;
     f.normal = unit(Vec{to_real(poly.normal.x), to_real(poly.normal.y), to_real(poly.normal.z)});
-    f.origin = vs[0];
+    f.origin = tris.front()[0];
     f.rho = mat.kd;
     f.le = mat.ke;
     m.surfaces.push_back(std::move(f));
     const double power = mat.ke[0] + mat.ke[1] + mat.ke[2];
-    for (const std::array<int, 3>& t : *tris) {
-      for (int k : t) indices.push_back(base + static_cast<unsigned>(k));
-      m.triangle_polygon.push_back(static_cast<int>(pi));
-      if (!(power > 0)) continue;
-      // An emitter triangle, weighted by power: (Σ Ke)·area
-      std::array<Vec, 3> c = {vs[static_cast<std::size_t>(t[0])], vs[static_cast<std::size_t>(t[1])],
-                              vs[static_cast<std::size_t>(t[2])]};
-      const Vec n = cross(sub(c[1], c[0]), sub(c[2], c[0]));
+    if (!(power > 0)) continue;
+    for (const std::array<Vec, 3>& t : tris) {
+      const Vec n = cross(sub(t[1], t[0]), sub(t[2], t[0]));
       m.emitter_weight += power * 0.5 * std::sqrt(dot(n, n));
-      m.emitters.push_back({static_cast<int>(pi), c, m.emitter_weight});
+      m.emitters.push_back({static_cast<int>(pi), t, m.emitter_weight});
     }
   }
   if (m.emitter_weight > 0)
     for (Surface& f : m.surfaces) f.light_density = (f.le[0] + f.le[1] + f.le[2]) / m.emitter_weight;
   find_plane_mates(scene, m.surfaces);
-
-  // Build one Embree triangle mesh whose filters ignore the polygons a query names
-  m.scene = rtcNewScene(m.device);
-  rtcSetSceneFlags(m.scene, RTC_SCENE_FLAG_ROBUST);
-  rtcSetSceneBuildQuality(m.scene, RTC_BUILD_QUALITY_HIGH);
-  if (!indices.empty()) {
-    RTCGeometry geom = rtcNewGeometry(m.device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    float* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                            3 * sizeof(float), vertices.size() / 3));
-    unsigned* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                  3 * sizeof(unsigned), indices.size() / 3));
-    m.check("buffer allocation");
-    std::copy(vertices.begin(), vertices.end(), vb);
-    std::copy(indices.begin(), indices.end(), ib);
-    rtcSetGeometryOccludedFilterFunction(geom, ignore_filter);
-    rtcSetGeometryIntersectFilterFunction(geom, ignore_filter);
-    rtcCommitGeometry(geom);
-    rtcAttachGeometry(m.scene, geom);
-    rtcReleaseGeometry(geom);
-  }
-  rtcCommitScene(m.scene);
-  m.check("scene build");
 }
 
 PathTracer::~PathTracer() = default;
@@ -267,14 +197,14 @@ PathTracer& PathTracer::operator=(PathTracer&&) noexcept = default;
 bool PathTracer::Impl::occluded(const Vec& from, int from_polygon, const Vec& to, int to_polygon) const {
   FilterContext fc;
   rtcInitIntersectContext(&fc.context);
-  fc.triangle_polygon = &triangle_polygon;
+  fc.triangle_polygon = &embree.triangle_polygon();
   fc.surfaces = &surfaces;
   fc.ignore_a = &surfaces[static_cast<std::size_t>(from_polygon)].plane_mates;
   fc.ignore_b = &surfaces[static_cast<std::size_t>(to_polygon)].plane_mates;
   const Vec d = sub(to, from);
   fc.near = static_cast<float>(near / std::sqrt(dot(d, d)));
   RTCRay ray = make_ray(from, d, 0.0f, 1.0f);
-  rtcOccluded1(scene, &fc.context, &ray);
+  rtcOccluded1(embree.scene(), &fc.context, &ray);
   return ray.tfar < 0;
 }
 
@@ -347,7 +277,7 @@ Rgb PathTracer::Impl::path(const Vec& start, int polygon, std::mt19937_64& rng) 
       dir[c] = r * std::cos(phi) * tb[0][c] + r * std::sin(phi) * tb[1][c] + up * here.normal[c];
     FilterContext fc;
     rtcInitIntersectContext(&fc.context);
-    fc.triangle_polygon = &triangle_polygon;
+    fc.triangle_polygon = &embree.triangle_polygon();
     fc.surfaces = &surfaces;
     fc.ignore_a = &here.plane_mates;
     fc.ignore_b = &here.plane_mates;
@@ -356,11 +286,11 @@ Rgb PathTracer::Impl::path(const Vec& start, int polygon, std::mt19937_64& rng) 
     rh.ray = make_ray(x, dir, 0.0f, std::numeric_limits<float>::infinity());
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(scene, &fc.context, &rh);
+    rtcIntersect1(embree.scene(), &fc.context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break; // escaped
 
     // A back face carries nothing further; a front is the next vertex, on its plane
-    const int next = triangle_polygon[rh.hit.primID];
+    const int next = embree.triangle_polygon()[rh.hit.primID];
     const Surface& there = surfaces[static_cast<std::size_t>(next)];
     if (dot(there.normal, dir) >= 0) break;
     const double t = static_cast<double>(rh.ray.tfar);
