@@ -88,7 +88,8 @@ int run_reference(const ReferenceOptions& o) {
 
   // Write, in the order of the file
   if (!o.json) {
-    for (std::size_t k = 0; k < queries.size(); ++k) std::cout << describe(scene, queries[k], estimates[k]).dump() << '\n';
+    for (std::size_t k = 0; k < queries.size(); ++k)
+      std::cout << describe(scene, queries[k], estimates[k]).dump() << '\n';
     return ok;
   }
   nlohmann::ordered_json doc;

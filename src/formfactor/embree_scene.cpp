@@ -36,8 +36,8 @@ EmbreeScene::EmbreeScene(const Scene& scene, RTCFilterFunctionN filter) {
     for (const std::array<int, 3>& t : *tris) {
       for (int k : t) indices.push_back(base + static_cast<unsigned>(k));
       m_triangle_polygon.push_back(static_cast<int>(pi));
-      m_triangles.back().push_back({vs[static_cast<std::size_t>(t[0])], vs[static_cast<std::size_t>(t[1])],
-                                    vs[static_cast<std::size_t>(t[2])]});
+      m_triangles.back().push_back(
+          {vs[static_cast<std::size_t>(t[0])], vs[static_cast<std::size_t>(t[1])], vs[static_cast<std::size_t>(t[2])]});
     }
   }
 

@@ -40,10 +40,10 @@ double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11)
 
 /// What the tracer keeps of a polygon, in double.
 struct Surface {
-  Vec normal{};  ///< unit front normal
-  Vec origin{};  ///< a vertex, for projecting hit points onto the plane
+  Vec normal{}; ///< unit front normal
+  Vec origin{}; ///< a vertex, for projecting hit points onto the plane
   Rgb rho{}, le{};
-  double light_density = 0; ///< next-event density by area at each of its points: (Σ Ke)/W
+  double light_density = 0;     ///< next-event density by area at each of its points: (Σ Ke)/W
   std::vector<int> plane_mates; ///< the polygons in its plane, itself included, in increasing order
   std::vector<int> coincident;  ///< the emitters among them facing its way (indices into Scene::polygons)
 };
@@ -153,7 +153,7 @@ struct PathTracer::Impl {
   std::vector<Surface> surfaces; ///< per index into Scene::polygons
   std::vector<EmitterTriangle> emitters;
   double emitter_weight = 0; ///< W = Σ_e (Σ Ke_e)·area_e, the sum of the triangles' weights
-  double near = 0;           ///< 2^-20 · the largest coordinate magnitude: where a back face at a ray's origin is ignored
+  double near = 0; ///< 2^-20 · the largest coordinate magnitude: where a back face at a ray's origin is ignored
 
   bool occluded(const Vec& from, int from_polygon, const Vec& to, int to_polygon) const;
   int emitter_at(int polygon, const Vec& q) const;
@@ -240,7 +240,8 @@ Rgb PathTracer::Impl::direct(const Vec& x, int polygon, std::mt19937_64& rng) co
   // Weigh against the bounce's density for the same direction (power heuristic, both per solid angle)
   const double r = std::sqrt(r2);
   const double light_pdf = light.light_density * r2 / (cos_y / r), bounce_pdf = cos_x / r / std::numbers::pi;
-  const double g = cos_x * cos_y / (r2 * r2) / light.light_density / std::numbers::pi * power_weight(light_pdf, bounce_pdf);
+  const double g =
+      cos_x * cos_y / (r2 * r2) / light.light_density / std::numbers::pi * power_weight(light_pdf, bounce_pdf);
   return {here.rho[0] * light.le[0] * g, here.rho[1] * light.le[1] * g, here.rho[2] * light.le[2] * g};
 }
 

@@ -56,7 +56,8 @@ std::vector<nlohmann::json> untimed(const std::string& out) {
 
 TEST_CASE("reference prints one JSON line per point, the same for any thread count", "[reference][cli]") {
   fs::path points = write("points.csv", "x,y,z,nx,ny,nz\n0.5,0.5,0,0,0,1\n1.5,-0.5,0,0,0,1\n0.5,0.5,1,0,0,-1\n");
-  const std::string args = "reference " + scene_arg() + " --points " + shell_quote(points.string()) + " --spp 300 --seed 9";
+  const std::string args =
+      "reference " + scene_arg() + " --points " + shell_quote(points.string()) + " --spp 300 --seed 9";
   RunResult one = run_cli(args + " --threads 1");
   RunResult two = run_cli(args + " --threads 2");
   INFO("stderr: " << one.err << two.err);
@@ -90,8 +91,9 @@ TEST_CASE("reference prints one JSON line per point, the same for any thread cou
 TEST_CASE("reference reads export-reference's CSV, positions from its exact columns", "[reference][cli]") {
   // The point (31/10, 1/2, 2/15) of the tilted receiver (front normal (4/5, 0, -3/5)): its
   // rounded decimals lie off the polygon's plane, so only the exact columns place it on it
-  fs::path points = write("exported.csv", "x,y,z,nx,ny,nz,r,g,b,polygon,exact_x,exact_y,exact_z\n"
-                                          "3.1000000000000001,0.5,0.13333333333333333,0.8,0,-0.6,0,0,0,2,31/10,1/2,2/15\n");
+  fs::path points =
+      write("exported.csv", "x,y,z,nx,ny,nz,r,g,b,polygon,exact_x,exact_y,exact_z\n"
+                            "3.1000000000000001,0.5,0.13333333333333333,0.8,0,-0.6,0,0,0,2,31/10,1/2,2/15\n");
   RunResult r = run_cli("reference " + scene_arg() + " --points " + shell_quote(points.string()) + " --spp 10");
   INFO("stderr: " << r.err);
   REQUIRE(r.status == 0);

@@ -76,12 +76,12 @@ TEST_CASE("path tracer: the white furnace gives Ke/(1-ρ) = 2 everywhere", "[ref
     Scene scene = furnace(blocker);
     PathTracer tracer(scene);
     std::vector<RadianceQuery> points = {
-        on_scene(scene, Point_3{Rational(3, 10), 0, Rational(7, 10)}, up),        // floor
-        on_scene(scene, Point_3{Rational(1, 2), 1, Rational(1, 2)}, down),        // ceiling
-        on_scene(scene, Point_3{0, Rational(1, 100), Rational(1, 50)}, east),     // a wall, near a corner
+        on_scene(scene, Point_3{Rational(3, 10), 0, Rational(7, 10)}, up),           // floor
+        on_scene(scene, Point_3{Rational(1, 2), 1, Rational(1, 2)}, down),           // ceiling
+        on_scene(scene, Point_3{0, Rational(1, 100), Rational(1, 50)}, east),        // a wall, near a corner
         on_scene(scene, Point_3{Rational(1, 1000000), 0, Rational(1, 1000000)}, up), // closer than the offsets of old
-        on_scene(scene, Point_3{0, 0, Rational(1, 2)}, up),                       // on an edge: the interior's limit
-        on_scene(scene, Point_3{1, 0, 1}, up),                                    // at a corner
+        on_scene(scene, Point_3{0, 0, Rational(1, 2)}, up),                          // on an edge: the interior's limit
+        on_scene(scene, Point_3{1, 0, 1}, up),                                       // at a corner
     };
     if (blocker) points.push_back(on_scene(scene, Point_3{Rational(1, 2), Rational(45, 100), Rational(1, 2)}, up));
     std::vector<RadianceEstimate> e = tracer.radiance(points, spp, 7, 2);
@@ -97,9 +97,8 @@ TEST_CASE("path tracer: one unoccluded bounce is ρ·Ke·F with F in closed form
   Scene scene = one_bounce(false);
   PathTracer tracer(scene);
   // Points of the receiver (z = 0, normal +z) seeing the emitter [0,1]² at height 1
-  const std::array<std::array<Rational, 2>, 3> at = {{{Rational(1, 2), Rational(1, 2)},
-                                                      {Rational(-1, 2), Rational(3, 2)},
-                                                      {Rational(19, 10), Rational(1, 5)}}};
+  const std::array<std::array<Rational, 2>, 3> at = {
+      {{Rational(1, 2), Rational(1, 2)}, {Rational(-1, 2), Rational(3, 2)}, {Rational(19, 10), Rational(1, 5)}}};
   for (const auto& xy : at) {
     const double f = parallel_rectangle(to_real(xy[0]), to_real(xy[1]), 0, 1, 0, 1, 1);
     RadianceEstimate e = tracer.radiance(Point_3{xy[0], xy[1], 0}, 1, spp, 11);

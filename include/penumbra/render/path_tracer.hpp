@@ -32,8 +32,8 @@ namespace penumbra {
 
 /// The estimate at one point: the mean over paths and its standard error.
 struct RadianceEstimate {
-  Rgb mean{};         ///< linear outgoing radiance L, W/(m² sr), the mean of `paths` path estimates
-  Rgb std_error{};    ///< the sample standard deviation over √paths; NaN for a single path
+  Rgb mean{};      ///< linear outgoing radiance L, W/(m² sr), the mean of `paths` path estimates
+  Rgb std_error{}; ///< the sample standard deviation over √paths; NaN for a single path
   std::int64_t paths = 0;
   double seconds = 0; ///< wall time of this point's paths
 };
