@@ -4,10 +4,9 @@
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/scene/cornell_box.hpp"
 #include "penumbra/scene/obj_loader.hpp"
+#include "support/furnace.hpp"
 
 #include <catch2/catch.hpp>
-
-#include "support/furnace_scene.hpp"
 
 #include <cmath>
 #include <numbers>

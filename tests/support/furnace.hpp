@@ -1,14 +1,12 @@
 #pragma once
-// The white furnace (paper-independent ground truth for every solver): a closed box of inward
-// faces, every polygon Kd 0.5 and Ke 1, so radiance is Ke / (1 - ρ) = 2 at every point whatever
-// blocks inside; optionally with an inner box, rotated by an exact 3-4-5 rotation and touching nothing.
+// The white furnace: a closed box whose faces point inward, every polygon Kd 0.5 and Ke 1, so the
+// radiance is Ke/(1-ρ) = 2 everywhere, whatever blocks inside (here, optionally, a rotated box).
 
 #include "penumbra/scene/obj_loader.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <array>
-#include <optional>
 #include <sstream>
 #include <string>
 
