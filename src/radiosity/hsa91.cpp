@@ -328,7 +328,9 @@ private:
     return b;
   }
 
-  /// One gather and push-pull; returns the largest change of a leaf's radiosity relative to max B.
+  /// One gather and push-pull; returns the largest change of a leaf's radiosity relative to the
+  /// largest reflected radiosity B - E (relative to max B, a light far brighter than the walls would
+  /// stop the iteration while the interreflection is still far from converged).
   double iterate() {
     for (Element& e : m_elements) e.b_previous = e.b;
     gather();
@@ -339,7 +341,7 @@ private:
       if (!e.leaf()) continue;
       for (int c = 0; c < 3; ++c) {
         change = std::max(change, std::abs(e.b[static_cast<std::size_t>(c)] - e.b_previous[static_cast<std::size_t>(c)]));
-        b_max = std::max(b_max, e.b[static_cast<std::size_t>(c)]);
+        b_max = std::max(b_max, e.b[static_cast<std::size_t>(c)] - e.emission[static_cast<std::size_t>(c)]);
       }
     }
     return b_max > 0 ? change / b_max : 0;

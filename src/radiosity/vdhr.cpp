@@ -328,7 +328,9 @@ private:
   }
 
   /// Gather at every vertex from its tiling (views computed once per vertex and element), then
-  /// B = E + ρ H. Returns the largest change of a vertex's radiosity relative to max B.
+  /// B = E + ρ H. Returns the largest change of a vertex's radiosity relative to the largest
+  /// reflected radiosity ρ H: relative to max B, a bright light (the Cornell box's is 50 times its
+  /// walls) would stop the iteration while the interreflection is still far from converged.
   double gather() {
     // Which elements each vertex gathers from, and the views still missing
     std::vector<ViewRequest> todo;
@@ -366,7 +368,7 @@ private:
       for (std::size_t c = 0; c < 3; ++c) {
         v.b[c] = m.emission[c] + m.rho[c] * v.h[c];
         change = std::max(change, std::abs(v.b[c] - v.b_previous[c]));
-        b_max = std::max(b_max, v.b[c]);
+        b_max = std::max(b_max, m.rho[c] * v.h[c]);
       }
     }
     pull_all();

@@ -159,6 +159,30 @@ struct PathTracer::Impl {
   int emitter_at(int polygon, const Vec& q) const;
   Rgb direct(const Vec& x, int polygon, std::mt19937_64& rng) const;
   Rgb path(const Vec& start, int polygon, std::mt19937_64& rng) const;
+
+  /// p moved 2^-20 of the way to the centroid of the polygon's triangle that holds it (the nearest
+  /// one if none holds it in double): a point on an edge or at a corner then gets the radiance
+  /// approached from the polygon's interior (the one-sided limit the solver gathers; from a convex
+  /// corner a ray would otherwise graze the neighbouring faces at t = 0), and inside the polygon the
+  /// move changes the value far less than the paths' noise.
+  Vec toward_interior(const Vec& p, int polygon) const {
+    const std::vector<std::array<Vec, 3>>& tris = embree.triangles()[static_cast<std::size_t>(polygon)];
+    const Vec& n = surfaces[static_cast<std::size_t>(polygon)].normal;
+    auto centroid = [](const std::array<Vec, 3>& t) {
+      return Vec{(t[0][0] + t[1][0] + t[2][0]) / 3, (t[0][1] + t[1][1] + t[2][1]) / 3, (t[0][2] + t[1][2] + t[2][2]) / 3};
+    };
+    const std::array<Vec, 3>* best = &tris.front();
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (const std::array<Vec, 3>& t : tris) {
+      if (in_triangle(t, p, n)) {
+        best = &t;
+        break;
+      }
+      Vec d = sub(centroid(t), p);
+      if (dot(d, d) < best_distance) best_distance = dot(d, d), best = &t;
+    }
+    return add_scaled(p, 0x1.0p-20, sub(centroid(*best), p));
+  }
 };
 
 PathTracer::PathTracer(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {
@@ -318,7 +342,7 @@ RadianceEstimate PathTracer::radiance(const Point_3& p, int polygon, std::int64_
   if (spp < 1) throw std::invalid_argument("PathTracer: spp must be at least 1");
   const auto start = std::chrono::steady_clock::now();
   std::mt19937_64 rng(seed);
-  const Vec x = to_vec(p);
+  const Vec x = m.toward_interior(to_vec(p), polygon);
   RunningStats stats;
   for (std::int64_t k = 0; k < spp; ++k) stats.add(m.path(x, polygon, rng));
 

@@ -21,7 +21,7 @@ struct Hsa91Options {
   double eps = 0.02;          ///< BF threshold, relative: refine while ρ F B exceeds eps · B_ref
   double min_area = 1e-4;     ///< smallest element, as a fraction of the scene's total area
   int rays_per_link = 16;     ///< shadow rays per link whose shaft may be blocked
-  double tolerance = 1e-3;    ///< stop when no element's radiosity changes by more than this · max B
+  double tolerance = 1e-3;    ///< stop when no element's radiosity changes by more than this · max (B - E), the reflected part
   int max_iterations = 30;
   int threads = 2;
   std::uint64_t seed = 1;

@@ -37,7 +37,7 @@ namespace penumbra {
 struct VdhrOptions {
   double eps = 0.02;        ///< ε_percep: visible difference, as a fraction of the display's maximum (paper sec. 6.1)
   double min_area = 1e-4;   ///< smallest element, as a fraction of the scene's total area
-  double tolerance = 1e-3;  ///< stop when no vertex's radiosity changes by more than this · max B
+  double tolerance = 1e-3;  ///< stop when no vertex's radiosity changes by more than this · max ρH (reflected)
   int max_iterations = 30;  ///< refinement iterations after the coarse lighting (0: coarse lighting only)
   int coarse_passes = 3;    ///< gather/pull passes at the original vertices (paper sec. 4.1)
   int threads = 2;
