@@ -289,13 +289,21 @@ bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const Pr
   return true;
 }
 
-/// The region vertex at q, tagged with the elements whose lines through p meet there.
-RegionVertex tag_vertex(const Point_2& q, const Pyramid& pyr, int source, const std::vector<Point_3>& s3,
-                        const std::vector<ProjectedBlocker>& blockers, const std::vector<PreparedPolygon>& polygons,
+/// A line of the source's plane bounding a blocker's shadow in a one-sided limit: the plane through
+/// v that cuts the shadow out, and the element generating it (docs/design.md, one-sided limits).
+struct LimitLine {
+  HalfSpace plane;
+  ViewGenerator generator;
+};
+
+/// The region vertex at q, tagged with the elements whose lines through p meet there, and the limit
+/// lines through it (each counted as an edge; a blocker_plane line as a plane line).
+RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::vector<Point_2>& s2, int source,
+                        const std::vector<Point_3>& s3, const std::vector<ProjectedBlocker>& blockers,
+                        std::span<const LimitLine> lines, const std::vector<PreparedPolygon>& polygons,
                         const Scene& sc) {
-  const std::vector<Point_2>& s2 = pyr.s2;
   RegionVertex rv;
-  rv.point = pyr.frame.to_3d(q);
+  rv.point = frame.to_3d(q);
   std::set<Point_3, LessXYZ> vertex_positions;
   std::set<std::pair<Point_3, Point_3>, LessEdge> edge_lines; // distinct edges, as 3D segments
   int plane_lines = 0;
@@ -341,9 +349,44 @@ RegionVertex tag_vertex(const Point_2& q, const Pyramid& pyr, int source, const 
   std::erase_if(edge_lines, [&](const std::pair<Point_3, Point_3>& e) {
     return vertex_positions.count(e.first) > 0 || vertex_positions.count(e.second) > 0;
   });
+  // Limit lines through q, each generator once
+  std::vector<ViewGenerator> limit_generators;
+  for (const LimitLine& line : lines) {
+    if (sgn(line.plane.value(rv.point)) != 0) continue;
+    if (std::find(limit_generators.begin(), limit_generators.end(), line.generator) != limit_generators.end()) continue;
+    limit_generators.push_back(line.generator);
+    rv.generators.push_back(line.generator);
+    if (line.generator.kind == ViewGenerator::Kind::blocker_plane) ++plane_lines;
+  }
   std::size_t nvtx = vertex_positions.size(), nedge = edge_lines.size() + static_cast<std::size_t>(plane_lines);
+  for (const ViewGenerator& g : limit_generators) nedge += g.kind != ViewGenerator::Kind::blocker_plane;
   classify_region_vertex(rv, nvtx, nedge, plane_lines);
   return rv;
+}
+
+/// Subtract the cutters' union from the source (2D, in the source's frame) and tag every vertex
+/// of what is left; the region's loops.
+void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std::vector<Point_2>& s2,
+                      const std::vector<Point_3>& s3, const std::vector<std::vector<Point_2>>& cutters,
+                      const std::vector<ProjectedBlocker>& blockers, std::span<const LimitLine> lines,
+                      const std::vector<PreparedPolygon>& polygons, const Scene& sc) {
+  std::vector<std::vector<Point_2>> loops2;
+  if (cutters.empty()) {
+    region.unoccluded = true;
+    loops2.push_back(s2);
+    if (sgn(signed_area_2x(s2)) < 0) std::reverse(loops2.back().begin(), loops2.back().end());
+  } else {
+    for (PolygonWithHoles_2& piece : difference(s2, cutters)) {
+      loops2.push_back(std::move(piece.outer));
+      for (std::vector<Point_2>& hole : piece.holes) loops2.push_back(std::move(hole));
+    }
+  }
+  for (const std::vector<Point_2>& loop2 : loops2) {
+    std::vector<RegionVertex> loop;
+    for (const Point_2& q : loop2)
+      loop.push_back(tag_vertex(q, frame, s2, region.source, s3, blockers, lines, polygons, sc));
+    region.loops.push_back(std::move(loop));
+  }
 }
 
 } // namespace
@@ -360,6 +403,14 @@ VisibleRegion ExactViewer::visible_region(const Element& source, const Point_3& 
 
 VisibleRegion ExactViewer::visible_region(const Element& source, const Point_3& p, std::span<const int> blockers) const {
   return view(source, p, blockers);
+}
+
+std::vector<int> ExactViewer::candidates(const Element& source, const Point_3& p,
+                                         std::optional<std::span<const int>> list) const {
+  if (list) return std::vector<int>(list->begin(), list->end());
+  std::vector<Point_3> box_points = source.points;
+  box_points.push_back(p);
+  return m_impl->tree.query(internal::Box3::around(box_points));
 }
 
 VisibleRegion ExactViewer::view(const Element& source, const Point_3& p, std::optional<std::span<const int>> list) const {
@@ -390,17 +441,9 @@ VisibleRegion ExactViewer::view(const Element& source, const Point_3& p, std::op
   const std::vector<Point_3>& s3 = source.points;
   Pyramid pyr(src.normal, s3, p);
   const std::vector<Point_2>& s2 = pyr.s2;
-  std::vector<int> candidates;
-  if (list) {
-    candidates.assign(list->begin(), list->end());
-  } else {
-    std::vector<Point_3> box_points = s3;
-    box_points.push_back(p);
-    candidates = m_impl->tree.query(internal::Box3::around(box_points));
-  }
   std::vector<std::vector<Point_2>> cutters;
   std::vector<ProjectedBlocker> blockers;
-  for (int b : candidates) {
+  for (int b : candidates(source, p, list)) {
     if (b == source.polygon) continue;
     ++region.candidates;
     if (project_blocker(pyr, b, sc.polygons.at(static_cast<std::size_t>(b)).normal,
@@ -412,24 +455,278 @@ VisibleRegion ExactViewer::view(const Element& source, const Point_3& p, std::op
   std::sort(region.blocker_polygons.begin(), region.blocker_polygons.end());
 
   // Subtract the union of the projections from the source
-  std::vector<std::vector<Point_2>> loops2;
-  if (cutters.empty()) {
-    region.unoccluded = true;
-    loops2.push_back(s2);
-    if (sgn(signed_area_2x(s2)) < 0) std::reverse(loops2.back().begin(), loops2.back().end());
-  } else {
-    for (PolygonWithHoles_2& piece : difference(s2, cutters)) {
-      loops2.push_back(std::move(piece.outer));
-      for (std::vector<Point_2>& hole : piece.holes) loops2.push_back(std::move(hole));
+  subtract_and_tag(region, pyr.frame, s2, s3, cutters, blockers, {}, m_impl->polygons, sc);
+  return region;
+}
+
+std::string_view to_string(LimitRule r) {
+  switch (r) {
+  case LimitRule::ordinary:
+    return "ordinary";
+  case LimitRule::touching:
+    return "touching";
+  case LimitRule::in_source_plane:
+    return "in_source_plane";
+  case LimitRule::away:
+    return "away";
+  }
+  return "?";
+}
+
+namespace {
+
+/// Polygon b's edge index of its triangle edge (i, j), or nullopt for a diagonal of its triangulation.
+std::optional<int> polygon_edge(int i, int j, std::size_t n) {
+  int m = static_cast<int>(n);
+  if (j == (i + 1) % m) return i;
+  if (i == (j + 1) % m) return j;
+  return std::nullopt;
+}
+
+/// The triangles of a polygon whose closed region holds v (none if v is off its plane). Exact.
+std::vector<std::size_t> triangles_holding(const PreparedPolygon& prep, const Vector_3& normal, const Point_3& v) {
+  std::vector<std::size_t> out;
+  if (sgn(dot(normal, v - prep.points[0])) != 0) return out;
+  PlaneFrame frame(normal, prep.points[0]);
+  Point_2 q = frame.to_2d(v);
+  for (std::size_t k = 0; k < prep.triangles.size(); ++k) {
+    const std::array<int, 3>& t = prep.triangles[k];
+    Point_2 a = frame.to_2d(prep.points[static_cast<std::size_t>(t[0])]);
+    Point_2 b = frame.to_2d(prep.points[static_cast<std::size_t>(t[1])]);
+    Point_2 c = frame.to_2d(prep.points[static_cast<std::size_t>(t[2])]);
+    int s = static_cast<int>(orientation(a, b, c));
+    if (static_cast<int>(orientation(a, b, q)) * s >= 0 && static_cast<int>(orientation(b, c, q)) * s >= 0 &&
+        static_cast<int>(orientation(c, a, q)) * s >= 0)
+      out.push_back(k);
+  }
+  return out;
+}
+
+/// What a one-sided limit collects: cutters in the source's frame, the lines bounding them, tags.
+struct LimitShadows {
+  const PlaneFrame& frame;
+  const std::vector<Point_3>& hull3; ///< the source element's convex hull, on its plane
+  std::vector<std::vector<Point_2>> cutters;
+  std::vector<LimitLine> lines;
+  std::array<bool, degeneracy_count> tags{};
+
+  void tag(Degeneracy d) { tags[static_cast<std::size_t>(d)] = true; }
+  /// Add the source's hull clipped by the closed half-spaces hs as a cutter, with its lines, if it
+  /// has area. True if it was added.
+  bool add(const std::vector<HalfSpace>& hs, const std::vector<ViewGenerator>& generators) {
+    std::vector<Point_3> piece = hull3;
+    for (const HalfSpace& h : hs) {
+      piece = clip(piece, h);
+      if (piece.size() < 3) return false;
+    }
+    std::vector<Point_2> flat;
+    for (const Point_3& x : piece) flat.push_back(frame.to_2d(x));
+    flat = simplify_convex(std::move(flat));
+    if (flat.size() < 3) return false;
+    cutters.push_back(std::move(flat));
+    for (std::size_t i = 0; i < hs.size(); ++i) lines.push_back({hs[i], generators[i]});
+    return true;
+  }
+};
+
+/// The limit shadow of triangle t of blocker b, whose closed region holds v; u not in b's plane
+/// (m·u != 0). Sight lines from v + δu cross b's plane within O(δ) of v, at v + δw + O(δ²) with
+/// w = u + λ(x - v), λ > 0, so x is blocked iff x is strictly beyond the plane (away from u) and w
+/// lies inside t's tangent cone at v: for each edge of t through v, x on t's side of the plane
+/// through the edge's line and u (docs/design.md).
+bool add_touching_shadow(LimitShadows& out, const Point_3& v, const Vector_3& u, int b, const Vector_3& m,
+                         const PreparedPolygon& prep, const std::array<int, 3>& t) {
+  std::vector<HalfSpace> hs{{sgn(dot(m, u)) > 0 ? -m : m, v}};
+  std::vector<ViewGenerator> gens{{ViewGenerator::Kind::blocker_plane, b, 0}};
+  for (std::size_t k = 0; k < 3; ++k) {
+    int ia = t[k], ic = t[(k + 1) % 3], iq = t[(k + 2) % 3];
+    const Point_3 &a = prep.points[static_cast<std::size_t>(ia)], &c = prep.points[static_cast<std::size_t>(ic)];
+    if (!collinear(a, c, v)) continue;
+    Vector_3 normal = cross(c - a, u);
+    if (sgn(dot(normal, prep.points[static_cast<std::size_t>(iq)] - v)) < 0) normal = -normal;
+    hs.push_back({normal, v});
+    std::optional<int> edge = polygon_edge(ia, ic, prep.points.size());
+    gens.push_back(edge ? ViewGenerator{ViewGenerator::Kind::blocker_edge, b, *edge}
+                        : ViewGenerator{ViewGenerator::Kind::blocker_plane, b, 0});
+  }
+  return out.add(hs, gens);
+}
+
+/// For v in the source's plane: the shadow, inside that plane, of the segment c where triangle t of
+/// blocker b (not holding v) meets it, {x : the open segment (v, x) crosses c}, if t has a vertex
+/// strictly in front (sight lines run within O(δ) above the plane). Dropped, tagged grazing, when
+/// c's line passes through v (no area). True if a cutter was added.
+bool add_in_plane_shadow(LimitShadows& out, const Point_3& v, const HalfSpace& source_side, int b,
+                         const PreparedPolygon& prep, const std::array<int, 3>& t) {
+  std::array<int, 3> sign{};
+  bool in_front = false;
+  for (std::size_t k = 0; k < 3; ++k) {
+    sign[k] = sgn(source_side.value(prep.points[static_cast<std::size_t>(t[k])]));
+    in_front |= sign[k] > 0;
+  }
+  if (!in_front) return false;
+  // The segment c: t's vertices on the plane and its edges' strict crossings
+  std::vector<std::pair<Point_3, ViewGenerator>> ends;
+  std::vector<int> end_vertex; // t's vertex index of each end, -1 for a crossing
+  for (std::size_t k = 0; k < 3; ++k) {
+    const Point_3& a = prep.points[static_cast<std::size_t>(t[k])];
+    if (sign[k] == 0) {
+      ends.push_back({a, {ViewGenerator::Kind::blocker_vertex, b, t[k]}});
+      end_vertex.push_back(t[k]);
+    }
+    std::size_t l = (k + 1) % 3;
+    if (sign[k] * sign[l] < 0) {
+      const Point_3& c = prep.points[static_cast<std::size_t>(t[l])];
+      Rational fa = source_side.value(a), fc = source_side.value(c);
+      std::optional<int> edge = polygon_edge(t[k], t[l], prep.points.size());
+      ends.push_back({a + (fa / (fa - fc)) * (c - a), edge ? ViewGenerator{ViewGenerator::Kind::blocker_edge, b, *edge}
+                                                           : ViewGenerator{ViewGenerator::Kind::blocker_plane, b, 0}});
+      end_vertex.push_back(-1);
     }
   }
-
-  for (const std::vector<Point_2>& loop2 : loops2) {
-    std::vector<RegionVertex> loop;
-    for (const Point_2& q : loop2) loop.push_back(tag_vertex(q, pyr, source.polygon, s3, blockers, m_impl->polygons, sc));
-    region.loops.push_back(std::move(loop));
+  if (ends.size() != 2) return false; // t touches the plane at a point, or not at all
+  const Point_3 &a = ends[0].first, &c = ends[1].first;
+  if (collinear(v, a, c)) {
+    out.tag(Degeneracy::grazing);
+    return false;
   }
-  return region;
+  const Vector_3& n = source_side.m;
+  Vector_3 side_a = cross(a - v, n), side_c = cross(c - v, n), beyond = cross(c - a, n);
+  if (sgn(dot(side_a, c - v)) < 0) side_a = -side_a;
+  if (sgn(dot(side_c, a - v)) < 0) side_c = -side_c;
+  if (sgn(dot(beyond, v - a)) > 0) beyond = -beyond;
+  std::optional<int> edge = end_vertex[0] >= 0 && end_vertex[1] >= 0
+                                ? polygon_edge(end_vertex[0], end_vertex[1], prep.points.size())
+                                : std::nullopt;
+  ViewGenerator along = edge ? ViewGenerator{ViewGenerator::Kind::blocker_edge, b, *edge}
+                             : ViewGenerator{ViewGenerator::Kind::blocker_plane, b, 0};
+  return out.add({{side_a, v}, {side_c, v}, {beyond, a}}, {ends[0].second, ends[1].second, along});
+}
+
+} // namespace
+
+LimitRegion ExactViewer::limit_region(const Element& source, const Point_3& v, const Vector_3& u,
+                                      std::span<const int> blockers) const {
+  return limit(source, v, u, blockers);
+}
+
+LimitRegion ExactViewer::limit_region(const Element& source, const Point_3& v, const Vector_3& u) const {
+  return limit(source, v, u, std::nullopt);
+}
+
+LimitRegion ExactViewer::limit(const Element& source, const Point_3& v, const Vector_3& u,
+                               std::optional<std::span<const int>> list) const {
+  const Scene& sc = scene();
+  if (source.polygon < 0 || static_cast<std::size_t>(source.polygon) >= sc.polygons.size())
+    throw std::out_of_range("limit_region: no polygon " + std::to_string(source.polygon));
+  if (source.points.size() < 3) throw std::invalid_argument("limit_region: a source element needs 3 points");
+  if (u.is_zero()) throw std::invalid_argument("limit_region: zero direction u");
+  const Polygon& src = sc.polygons[static_cast<std::size_t>(source.polygon)];
+  const std::vector<Point_3>& s3 = source.points;
+  LimitRegion out;
+  out.region.source = source.polygon;
+  out.region.viewpoint = v;
+  ViewpointSide where = side(source.polygon, v);
+
+  // Decide the rule: where v is, and which blockers hold it
+  std::array<bool, degeneracy_count> tags{};
+  auto tag = [&](Degeneracy d) { tags[static_cast<std::size_t>(d)] = true; };
+  auto finish = [&]() -> LimitRegion& {
+    for (Degeneracy d : DegeneracyCounts::all())
+      if (tags[static_cast<std::size_t>(d)]) out.tags.push_back(d);
+    return out;
+  };
+  if (where == ViewpointSide::behind) {
+    out.rule = LimitRule::away;
+    return finish();
+  }
+  if (where == ViewpointSide::in_plane) {
+    tag(Degeneracy::point_on_source_plane);
+    for (std::size_t i = 0; i < s3.size(); ++i)
+      if (!(s3[i] == s3[(i + 1) % s3.size()]) && collinear(s3[i], s3[(i + 1) % s3.size()], v))
+        tag(Degeneracy::point_on_source_edge);
+    if (sgn(dot(src.normal, u)) <= 0) {
+      out.rule = LimitRule::away;
+      return finish();
+    }
+  }
+  std::vector<int> cands = candidates(source, v, list);
+  std::vector<std::vector<std::size_t>> holding(cands.size());
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    int b = cands[i];
+    if (b == source.polygon) continue;
+    holding[i] = triangles_holding(m_impl->polygons[static_cast<std::size_t>(b)],
+                                   sc.polygons.at(static_cast<std::size_t>(b)).normal, v);
+    if (!holding[i].empty()) out.touching.push_back(b);
+  }
+  std::sort(out.touching.begin(), out.touching.end());
+  if (!out.touching.empty()) tag(Degeneracy::touching);
+  // A blocker holding v with u in its plane is seen edge-on from every v + δu: no effect
+  const HalfSpace source_side{src.normal, s3[0]};
+  auto edge_on = [&](int b) { return sgn(dot(sc.polygons[static_cast<std::size_t>(b)].normal, u)) == 0; };
+  auto coplanar = [&](int b) {
+    const Vector_3& m = sc.polygons[static_cast<std::size_t>(b)].normal;
+    return cross(m, src.normal).is_zero() &&
+           sgn(source_side.value(m_impl->polygons[static_cast<std::size_t>(b)].points[0])) == 0;
+  };
+  bool effective = false;
+  for (int b : out.touching) {
+    if (edge_on(b)) tag(Degeneracy::grazing);
+    effective |= !edge_on(b) && !coplanar(b);
+  }
+  if (where == ViewpointSide::in_front && !effective) {
+    out.rule = LimitRule::ordinary;
+    out.region = view(source, v, list);
+    return finish();
+  }
+  out.rule = where == ViewpointSide::in_front ? LimitRule::touching : LimitRule::in_source_plane;
+
+  // The source's frame and convex hull, which every limit cutter is clipped to
+  PlaneFrame frame(src.normal, s3[0]);
+  std::vector<Point_2> s2;
+  for (const Point_3& x : s3) s2.push_back(frame.to_2d(x));
+  std::vector<Point_3> hull3;
+  for (const Point_2& q : convex_hull(s2)) hull3.push_back(frame.to_3d(q));
+  LimitShadows shadows{frame, hull3, {}, {}, {}};
+  std::vector<std::vector<Point_2>> projected;
+  std::vector<ProjectedBlocker> blockers;
+  std::optional<Pyramid> pyr;
+  if (where == ViewpointSide::in_front) pyr.emplace(src.normal, s3, v);
+
+  // Each blocker's shadow in the limit
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    int b = cands[i];
+    if (b == source.polygon) continue;
+    ++out.region.candidates;
+    const Vector_3& m = sc.polygons.at(static_cast<std::size_t>(b)).normal;
+    const PreparedPolygon& prep = m_impl->polygons[static_cast<std::size_t>(b)];
+    bool removed = false;
+    if (!holding[i].empty()) {
+      // v in b's closed polygon: b seen edge-on in the limit too if u lies in its plane; a polygon
+      // coplanar with the source meets sight lines at their ends only
+      if (edge_on(b) || coplanar(b)) continue;
+      for (std::size_t k : holding[i]) removed |= add_touching_shadow(shadows, v, u, b, m, prep, prep.triangles[k]);
+    } else if (pyr) {
+      // Continuity: b is projected from v
+      removed = project_blocker(*pyr, b, m, prep, projected, blockers);
+    } else {
+      for (const std::array<int, 3>& t : prep.triangles)
+        removed |= add_in_plane_shadow(shadows, v, source_side, b, prep, t);
+    }
+    if (removed) {
+      ++out.region.blockers;
+      out.region.blocker_polygons.push_back(b);
+    }
+  }
+  std::sort(out.region.blocker_polygons.begin(), out.region.blocker_polygons.end());
+  for (Degeneracy d : DegeneracyCounts::all())
+    if (shadows.tags[static_cast<std::size_t>(d)]) tag(d);
+
+  // Subtract every cutter from the source
+  std::vector<std::vector<Point_2>> cutters = std::move(projected);
+  for (std::vector<Point_2>& c : shadows.cutters) cutters.push_back(std::move(c));
+  subtract_and_tag(out.region, frame, s2, s3, cutters, blockers, shadows.lines, m_impl->polygons, sc);
+  return finish();
 }
 
 std::vector<std::vector<Point_3>> VisibleRegion::point_loops() const {

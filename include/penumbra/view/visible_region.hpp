@@ -95,6 +95,28 @@ struct VisibleRegion {
 /// Where P lies relative to the source's plane: only `in_front` can see anything of its front.
 enum class ViewpointSide { in_front, in_plane, behind };
 
+/// Which rule gave a one-sided limit view (ExactViewer::limit_region; docs/design.md, "Gathering at
+/// boundary vertices: one-sided limits").
+enum class LimitRule {
+  ordinary,        ///< v strictly in front of the source and in no blocker's closed polygon: the view from v
+  touching,        ///< v strictly in front, in the closed polygon of some blockers: their shadows near v
+  in_source_plane, ///< v in the source's plane and u strictly toward its front: sight lines along the plane
+  away,            ///< v behind the source, or in its plane with u not strictly toward its front: empty
+};
+
+std::string_view to_string(LimitRule r);
+
+/// The limit, as δ -> 0+, of the visible region of a source from v + δu.
+struct LimitRegion {
+  VisibleRegion region; ///< viewpoint v; blockers: those that removed something in the limit
+  LimitRule rule = LimitRule::ordinary;
+  std::vector<int> touching;    ///< blockers whose closed polygon contains v, in increasing order
+  std::vector<Degeneracy> tags; ///< what made the limit differ from the view at v (enum order, distinct):
+                                ///< touching (v on a blocker), grazing (a blocker seen edge-on in the limit
+                                ///< too, or a zero-area shadow dropped), point_on_source_plane,
+                                ///< point_on_source_edge (v on a source element edge's line)
+};
+
 /// Builds exact views of a scene's polygons. Construction triangulates every polygon and builds a
 /// bounding-volume hierarchy over them (once per scene); queries are then independent and const.
 class ExactViewer {
@@ -123,11 +145,36 @@ public:
   /// from the whole scene). No BVH query; an empty list is the unoccluded fast path.
   VisibleRegion visible_region(const Element& source, const Point_3& p, std::span<const int> blockers) const;
 
+  /// The one-sided limit, as δ -> 0+, of the region of `source` visible from v + δu, blocked by
+  /// the listed polygons: what a receiver's interior sees at its boundary vertex v when u points
+  /// into the receiver (the solver passes u = centroid of the receiver element - v). No numeric
+  /// offset: every rule is an exact predicate at v (docs/design.md derives them).
+  /// - v strictly in front of the source, in no listed polygon's closed region: the view from v.
+  /// - v strictly in front, v in blocker B's closed polygon: B's shadow is the source points x
+  ///   strictly beyond B's plane (away from u) with, for each edge of B through v, x on B's side of
+  ///   the plane through that edge's line and u (the plane through the edge and v + δu, for every
+  ///   δ); per triangle of B holding v, each a convex cutter. u in B's plane: no effect (edge-on).
+  ///   Blockers not holding v are projected from v as in visible_region.
+  /// - v in the source's plane, u·n_source <= 0: empty (rule away). u·n_source > 0: blockers
+  ///   holding v as above; every other blocker triangle T with a vertex strictly in front that
+  ///   meets the plane in a segment c removes {x : the open segment (v, x) crosses c}, dropped
+  ///   (tag grazing) when c's line passes through v.
+  /// Exact. Degenerate: see LimitRegion::tags. Throws std::invalid_argument if u is zero.
+  /// Cost: visible_region's, plus O(t) exact clips of the source for t blocker triangles at v.
+  LimitRegion limit_region(const Element& source, const Point_3& v, const Vector_3& u,
+                           std::span<const int> blockers) const;
+  /// The same, blocked by every polygon the BVH returns around the source and v (the reference).
+  LimitRegion limit_region(const Element& source, const Point_3& v, const Vector_3& u) const;
+
   ViewpointSide side(int source, const Point_3& p) const;
   const Scene& scene() const;
 
 private:
   VisibleRegion view(const Element& source, const Point_3& p, std::optional<std::span<const int>> blockers) const;
+  LimitRegion limit(const Element& source, const Point_3& v, const Vector_3& u,
+                    std::optional<std::span<const int>> blockers) const;
+  std::vector<int> candidates(const Element& source, const Point_3& p,
+                              std::optional<std::span<const int>> blockers) const;
   struct Impl;
   std::unique_ptr<Impl> m_impl;
 };
