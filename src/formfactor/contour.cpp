@@ -84,6 +84,12 @@ void dot_into(Rational& out, const Vector_3& a, const Vector_3& b, Rational& scr
 
 } // namespace
 
+/// Clip each loop to n·(X - p) >= 0, as vectors R_i = V_i - p (prepare_contour's second half). A
+/// loop with no vertex strictly in front is dropped, unless `keep_on_plane` and it lies wholly on
+/// the plane n·(X - p) = 0.
+void clip_to_receiver(std::span<const std::vector<Point_3>> loops, const Point_3& p, const Vector_3& n,
+                      PreparedContour& out, bool keep_on_plane = false);
+
 void prepare_contour(const Point_3& plane_point, const Vector_3& source_normal,
                      std::span<const std::vector<Point_3>> loops, const Point_3& p, const Vector_3& n,
                      PreparedContour& out) {
@@ -92,6 +98,7 @@ void prepare_contour(const Point_3& plane_point, const Vector_3& source_normal,
   out.tags = DegeneracySet{};
   out.clipped = false;
   out.loop_count = 0;
+  out.limit_directions = false;
 
   // Decide the side of the source's plane the point is on
   thread_local Vector_3 offset;
@@ -110,7 +117,12 @@ void prepare_contour(const Point_3& plane_point, const Vector_3& source_normal,
     return;
   }
   out.position = PointPosition::in_front;
+  clip_to_receiver(loops, p, n, out);
+}
 
+void clip_to_receiver(std::span<const std::vector<Point_3>> loops, const Point_3& p, const Vector_3& n,
+                      PreparedContour& out, bool keep_on_plane) {
+  thread_local Rational scratch;
   // Form R_i = V_i - p exactly and clip each loop to the receiver's half-space n·R >= 0
   // (Sutherland-Hodgman; for a non-convex loop the output may run back and forth along the clip
   // line, which the contour sum integrates correctly: it is a line integral, additive on segments).
@@ -135,7 +147,7 @@ void prepare_contour(const Point_3& plane_point, const Vector_3& source_normal,
     }
     if (positive + negative < static_cast<int>(m)) out.tags.add(Degeneracy::grazing);
     if (negative > 0) out.clipped = true;
-    if (positive == 0) continue; // nothing of this loop lies strictly in front of the receiver
+    if (positive == 0 && !(keep_on_plane && negative == 0)) continue; // nothing strictly in front of the receiver
     ++out.loop_count;
     if (negative == 0) {
       dst.resize(m);
@@ -164,13 +176,44 @@ void prepare_contour(const Point_3& plane_point, const Vector_3& source_normal,
   }
 }
 
+void prepare_limit_contour(const Point_3& plane_point, const Vector_3& source_normal,
+                           std::span<const std::vector<Point_3>> loops, const Point_3& v, const Vector_3& n,
+                           const Vector_3& u, PreparedContour& out) {
+  if (u.is_zero()) throw std::invalid_argument("limit_form_factor: zero direction u");
+  prepare_contour(plane_point, source_normal, loops, v, n, out);
+  if (out.position == PointPosition::in_front || out.position == PointPosition::behind) return;
+  if (sgn(dot(source_normal, u)) <= 0) return; // v + δu is in the plane or behind it: F = 0
+
+  // v in the plane, u toward the front: clip exactly, then take each R_i's limit direction. The
+  // clip at v + δu is n·(X - v) >= δ n·u: when n·u < 0 it keeps a loop lying in the receiver's
+  // tangent plane (the source's plane is that plane, faced from v + δu) for every δ
+  clip_to_receiver(loops, v, n, out, sgn(dot(n, u)) < 0);
+  out.limit_directions = true;
+  const Vector_3 back = -u;
+  thread_local std::vector<Vector_3> directions;
+  for (std::size_t l = 0; l < out.loop_count; ++l) {
+    std::vector<Vector_3>& loop = out.loops[l];
+    const std::size_t m = loop.size();
+    directions.clear();
+    for (std::size_t i = 0; i < m; ++i) {
+      const Vector_3& a = loop[i];
+      const Vector_3& b = loop[(i + 1) % m];
+      // V_i = v: the direction from v + δu is -u
+      directions.push_back(a.is_zero() ? back : a);
+      // v strictly inside the edge (R_i, R_{i+1} antiparallel): v itself on the edge, so that the
+      // edge's term tends to π N̂·unit(u × (V_{i+1} - V_i))
+      if (!a.is_zero() && !b.is_zero() && cross(a, b).is_zero() && sgn(dot(a, b)) < 0) directions.push_back(back);
+    }
+    loop.assign(directions.begin(), directions.end());
+  }
+}
+
 } // namespace internal
 
-ContourResult<Real> contour_form_factor(const Point_3& plane_point, const Vector_3& source_normal,
-                                        std::span<const std::vector<Point_3>> loops, const Point_3& p,
-                                        const Vector_3& n) {
-  thread_local internal::PreparedContour prepared;
-  internal::prepare_contour(plane_point, source_normal, loops, p, n, prepared);
+namespace {
+
+/// A prepared contour's value in double, with its exact position, tags and clipping.
+ContourResult<Real> evaluate_in_double(const internal::PreparedContour& prepared, const Vector_3& n) {
   ContourResult<Real> r;
   const internal::ContourSum<Real> sum = internal::evaluate_contour<Real>(prepared, n);
   r.value = sum.value;
@@ -179,6 +222,28 @@ ContourResult<Real> contour_form_factor(const Point_3& plane_point, const Vector
   r.tags = prepared.tags;
   r.clipped = prepared.clipped;
   return r;
+}
+
+} // namespace
+
+ContourResult<Real> limit_form_factor(const Point_3& plane_point, const Vector_3& source_normal,
+                                      std::span<const std::vector<Point_3>> loops, const Point_3& v, const Vector_3& n,
+                                      const Vector_3& u) {
+  thread_local internal::PreparedContour prepared;
+  internal::prepare_limit_contour(plane_point, source_normal, loops, v, n, u, prepared);
+  return evaluate_in_double(prepared, n);
+}
+
+ContourResult<Real> limit_form_factor(const Region3& region, const Point_3& v, const Vector_3& n, const Vector_3& u) {
+  return limit_form_factor(region.plane_point, region.normal, region.loops, v, n, u);
+}
+
+ContourResult<Real> contour_form_factor(const Point_3& plane_point, const Vector_3& source_normal,
+                                        std::span<const std::vector<Point_3>> loops, const Point_3& p,
+                                        const Vector_3& n) {
+  thread_local internal::PreparedContour prepared;
+  internal::prepare_contour(plane_point, source_normal, loops, p, n, prepared);
+  return evaluate_in_double(prepared, n);
 }
 
 ContourResult<Real> contour_form_factor(const Region3& region, const Point_3& p, const Vector_3& n) {

@@ -16,8 +16,9 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
 
 /// The contour sum Σ γ_i n·(R_{i+1} × R_i)/|R_{i+1} × R_i| over one loop of vectors from p, the
 /// loop clipped (Sutherland-Hodgman, on the fly, no buffer) to the receiver's front half-space
-/// n·R >= 0; the clipped loop's edges along the tangent plane are summed like the others.
-double loop_sum(std::span<const Vec3> loop, const Vec3& n) {
+/// n·R >= 0 unless `clip` is false; the clipped loop's edges along the tangent plane are summed like
+/// the others.
+double loop_sum(std::span<const Vec3> loop, const Vec3& n, bool clip = true) {
   std::size_t k = loop.size();
   if (k < 3) return 0;
   double sum = 0;
@@ -38,6 +39,10 @@ double loop_sum(std::span<const Vec3> loop, const Vec3& n) {
   };
   for (std::size_t i = 0; i < k; ++i) {
     const Vec3 &a = loop[i], &b = loop[(i + 1) % k];
+    if (!clip) {
+      add(a);
+      continue;
+    }
     double da = dot(n, a), db = dot(n, b);
     if (da >= 0) add(a);
     if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
@@ -67,6 +72,12 @@ StoredContour::StoredContour(std::vector<std::vector<Vec3>> loops, bool in_front
   m_start.push_back(m_r.size());
 }
 
+StoredContour StoredContour::preclipped(std::vector<std::vector<Vec3>> loops) {
+  StoredContour c(std::move(loops), true);
+  c.m_preclipped = true;
+  return c;
+}
+
 double StoredContour::form_factor(const Vec3& normal) const {
   if (!m_in_front) return 0;
   double len = std::sqrt(dot(normal, normal));
@@ -74,7 +85,7 @@ double StoredContour::form_factor(const Vec3& normal) const {
   Vec3 n{normal[0] / len, normal[1] / len, normal[2] / len};
   double sum = 0;
   for (std::size_t l = 0; l + 1 < m_start.size(); ++l)
-    sum += loop_sum(std::span<const Vec3>(m_r.data() + m_start[l], m_start[l + 1] - m_start[l]), n);
+    sum += loop_sum(std::span<const Vec3>(m_r.data() + m_start[l], m_start[l + 1] - m_start[l]), n, !m_preclipped);
   return std::max(0.0, sum / (2 * std::numbers::pi));
 }
 

@@ -129,6 +129,23 @@ StoredContour store_contour(const VisibleRegion& view) {
   return StoredContour(std::move(loops), !view.loops.empty());
 }
 
+StoredContour store_limit_contour(const VisibleRegion& limit, const Vector_3& source_normal, const Vector_3& n,
+                                  const Vector_3& u) {
+  if (limit.loops.empty()) return StoredContour({}, false);
+  std::vector<std::vector<Point_3>> loops = limit.point_loops();
+  internal::PreparedContour prepared;
+  internal::prepare_limit_contour(loops[0][0], source_normal, loops, limit.viewpoint, n, u, prepared);
+  if (prepared.position == PointPosition::in_front) return store_contour(limit);
+  if (!prepared.limit_directions) return StoredContour({}, false);
+  std::vector<std::vector<Vec3>> directions;
+  for (std::size_t l = 0; l < prepared.loop_count; ++l) {
+    std::vector<Vec3> r;
+    for (const Vector_3& d : prepared.loops[l]) r.push_back({to_real(d.x), to_real(d.y), to_real(d.z)});
+    directions.push_back(std::move(r));
+  }
+  return StoredContour::preclipped(std::move(directions));
+}
+
 namespace {
 
 /// The update method's value and counts: each part's view from its complete blocker list, its

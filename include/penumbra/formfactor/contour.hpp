@@ -115,6 +115,29 @@ ContourResult<Real> contour_form_factor(const Point_3& plane_point, const Vector
                                         std::span<const std::vector<Point_3>> loops, const Point_3& p,
                                         const Vector_3& n);
 
+/// The one-sided limit of the form factor as the receiver point p = v + δu tends to v (δ -> 0+),
+/// u pointing into the receiver (its interior near a boundary vertex v), the region being the
+/// limit region (ExactViewer::limit_region). The contour formula is invariant under positive
+/// scaling of each R_i, so the limit is the formula on the limit DIRECTIONS: V_i - v if V_i != v,
+/// -u if V_i = v; an edge whose line passes through v with v strictly inside it (R_i, R_{i+1}
+/// antiparallel) contributes γ = π with plane normal unit(u × (V_{i+1} - V_i)), since
+/// (A - δu) × (B - δu) = -δ (A - B) × u when A × B = 0 (A = V_{i+1} - v, B = V_i - v); an edge on
+/// a line through v with v outside it contributes 0 (γ -> 0). The receiver's clip is the closed
+/// half-space n·(X - v) >= 0 (n·u = 0 when u lies in the receiver's plane; if n·u < 0, a loop lying
+/// wholly in the tangent plane is kept, as the clip at v + δu keeps it for every δ).
+/// - v strictly in front of the source: exactly contour_form_factor at v.
+/// - v behind, or in the source's plane with u·source_normal <= 0: 0.
+/// - v in the source's plane with u·source_normal > 0: the limit above, non-zero although
+///   `position` is in_plane, on_edge_line or at_vertex (with their tags); if v is outside the
+///   region's closed loops it is 0 up to rounding (the terms cancel: cos at the source tends to 0).
+/// Exact: position, tags, clipping, every equality and collinearity (Rational); the sum in double,
+/// each direction formed exactly and rounded once. Throws std::invalid_argument for a zero n,
+/// source normal or u. Cost: contour_form_factor's.
+ContourResult<Real> limit_form_factor(const Point_3& plane_point, const Vector_3& source_normal,
+                                      std::span<const std::vector<Point_3>> loops, const Point_3& v, const Vector_3& n,
+                                      const Vector_3& u);
+ContourResult<Real> limit_form_factor(const Region3& region, const Point_3& v, const Vector_3& n, const Vector_3& u);
+
 /// How form factor values are evaluated: `double` (mpfr_bits == 0) or MPFR with at least
 /// `mpfr_bits` bits of precision (--precision mpfr:BITS).
 struct Precision {

@@ -29,6 +29,11 @@ public:
   /// `loops`: each loop's R_i in order (outer loops counter-clockwise about the source's normal,
   /// holes clockwise, as VisibleRegion gives them); `in_front`: p strictly in front of the source.
   StoredContour(std::vector<std::vector<Vec3>> loops, bool in_front);
+  /// A one-sided limit's contour at a vertex in the source's plane (store_limit_contour): each
+  /// loop's limit directions, already clipped exactly to the front of the receiver normal it was
+  /// built for. form_factor(n) must be given that normal (any positive multiple) and sums the loops
+  /// as they are: clipping again in double would cut the edges that pass through the viewpoint.
+  static StoredContour preclipped(std::vector<std::vector<Vec3>> loops);
   /// F from the viewpoint with normal n (any length, not zero) to the region.
   double form_factor(const Vec3& n) const;
   std::size_t vertex_count() const { return m_r.size(); }
@@ -37,6 +42,7 @@ private:
   std::vector<Vec3> m_r;            ///< every loop's vectors, one after the other
   std::vector<std::size_t> m_start; ///< where each loop starts in m_r, plus the end
   bool m_in_front = false;
+  bool m_preclipped = false; ///< the loops are a limit's directions, clipped at construction
 };
 
 } // namespace penumbra

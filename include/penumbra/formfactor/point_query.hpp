@@ -70,6 +70,15 @@ struct UpdatedView {
 /// solver's stored view; Kind::update's last step): R_i = V_i - p formed exactly, rounded once.
 StoredContour store_contour(const VisibleRegion& view);
 
+/// The contour of a one-sided limit view (ExactViewer::limit_region at v = limit.viewpoint with
+/// direction u), cached in double for the receiver normal n: what limit_form_factor sums. v strictly
+/// in front: store_contour(limit). v in the source's plane with u·source_normal > 0: the limit
+/// directions, formed exactly (clipped exactly to n·(X - v) >= 0) and rounded once, stored
+/// preclipped, so form_factor must be asked with n. Otherwise an empty contour (F = 0).
+/// Throws std::invalid_argument for a zero n, source normal or u.
+StoredContour store_limit_contour(const VisibleRegion& limit, const Vector_3& source_normal, const Vector_3& n,
+                                  const Vector_3& u);
+
 /// Answers queries against one scene. Builds the exact viewer (triangulation, BVH) at once, the
 /// skeleton's scene on the first skeleton query and the Embree scene on the first ray query.
 class FormFactorQueries {

@@ -18,6 +18,9 @@ struct PreparedContour {
   bool clipped = false;
   std::vector<std::vector<Vector_3>> loops; ///< only the first `loop_count` are in use (storage is reused)
   std::size_t loop_count = 0;
+  /// The loops hold a one-sided limit's directions (prepare_limit_contour), evaluated whatever the
+  /// position says.
+  bool limit_directions = false;
 };
 
 /// Fill `out` (reusing its storage). Throws std::invalid_argument for a zero normal.
@@ -25,6 +28,16 @@ struct PreparedContour {
 void prepare_contour(const Point_3& plane_point, const Vector_3& source_normal,
                      std::span<const std::vector<Point_3>> loops, const Point_3& p, const Vector_3& n,
                      PreparedContour& out);
+
+/// The one-sided limit as p = v + δu, δ -> 0+ (contour.hpp limit_form_factor): if v is strictly in
+/// front, exactly prepare_contour at v; if v is in the source's plane and u·source_normal > 0, the
+/// loops clipped to n·(X - v) >= 0, then each R_i replaced by its limit direction (-u where V_i = v,
+/// and -u inserted inside an edge whose line passes through v with v strictly inside it), with
+/// `limit_directions` set; otherwise nothing to evaluate. Throws std::invalid_argument for a zero
+/// normal or u. Exact. Cost: O(total vertices) Rational operations.
+void prepare_limit_contour(const Point_3& plane_point, const Vector_3& source_normal,
+                           std::span<const std::vector<Point_3>> loops, const Point_3& v, const Vector_3& n,
+                           const Vector_3& u, PreparedContour& out);
 
 /// What the evaluation needs of a number type: the rounding of a Rational and π.
 template <class T>
@@ -67,7 +80,7 @@ ContourSum<T> evaluate_contour(const PreparedContour& c, const Vector_3& n) {
   using std::atan2;
   using std::sqrt;
   using Tr = RealTraits<T>;
-  if (c.position != PointPosition::in_front || c.loop_count == 0) return {T(0), T(0)};
+  if ((c.position != PointPosition::in_front && !c.limit_directions) || c.loop_count == 0) return {T(0), T(0)};
   const T nx = Tr::from_rational(n.x), ny = Tr::from_rational(n.y), nz = Tr::from_rational(n.z);
   const T n_length = sqrt(T(nx * nx + ny * ny + nz * nz));
   T sum(0), magnitude(0);
