@@ -25,6 +25,7 @@ add_executable(penumbra_tests
   cli/test_compare.cpp
   view/test_visible_region.cpp
   view/test_view_update.cpp
+  view/test_limit_region.cpp
   cli/test_cli.cpp
   cli/test_ff.cpp
   cli/test_solve.cpp
@@ -34,6 +35,7 @@ add_executable(penumbra_tests
   regression/test_closure.cpp
   regression/test_generated_degeneracies.cpp
   formfactor/test_contour.cpp
+  formfactor/test_limit_form_factor.cpp
   formfactor/test_precision.cpp
   formfactor/test_ray_caster.cpp
   render/test_tone_map.cpp
