@@ -4,6 +4,7 @@
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/mesh/push_pull.hpp"
+#include "penumbra/scene/point_location.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/visible_region.hpp"
 
@@ -112,6 +113,12 @@ struct Vertex {
   int mesh = 0;
   VertexId id = 0;
   Point_3 p;
+  /// The symbolic direction into the receiver (toward the centroid of the first leaf holding the
+  /// vertex when it was made): a vertex on the polygon's boundary, or on another polygon, gathers
+  /// the one-sided limit of the form factors from v + δu, δ -> 0+, the same direction for every
+  /// source, so that the limits add up as the values inside do.
+  Vector_3 u;
+  bool boundary = false;
   Rgb b{}, b_previous{}, h{};
   std::vector<PointLink> cache;  ///< every view computed at this vertex, by (source, node)
   std::vector<std::size_t> gathered; ///< the cache entries of the current tiling
@@ -170,6 +177,7 @@ private:
       x.id = v;
       x.p = m.lifted.back();
       x.b = m.emission;
+      place(m, x);
       if (!home.empty() && home[v] != m.h.root()) {
         std::array<Rational, 3> w = barycentric(m.h, home[v], m.h.vertex(v).position);
         const auto& c = m.h.corners(home[v]);
@@ -181,6 +189,23 @@ private:
       m.vertex.push_back(static_cast<int>(m_vertices.size()));
       m_vertices.push_back(std::move(x));
     }
+  }
+
+  /// The vertex's direction into its polygon, and whether it needs one-sided limits: on the
+  /// polygon's boundary, or in the closed region of another polygon (a contact, a coplanar face).
+  void place(const PolygonMesh& m, Vertex& x) const {
+    const Point_2& q = m.h.vertex(x.id).position;
+    NodeId leaf = m.h.locate(q).front();
+    std::array<Point_2, 3> c = m.corners_2d(leaf);
+    Point_2 centre{(c[0].x + c[1].x + c[2].x) / 3, (c[0].y + c[1].y + c[2].y) / 3};
+    x.u = m.lift(centre) - x.p;
+    std::vector<Point_3> pts = m_scene.points_of(m_scene.polygons[static_cast<std::size_t>(m.index)]);
+    for (std::size_t k = 0; k < pts.size() && !x.boundary; ++k) {
+      const Point_3 &a = pts[k], &b = pts[(k + 1) % pts.size()];
+      x.boundary = collinear(a, b, x.p) && dot(x.p - a, b - a) >= 0 && dot(x.p - b, a - b) >= 0;
+    }
+    if (!x.boundary)
+      for (int other : polygons_containing(m_scene, x.p)) x.boundary = x.boundary || other != m.index;
   }
 
   Element element(const PolygonMesh& m, NodeId n) const {
@@ -294,12 +319,25 @@ private:
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(q.source)];
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(v.mesh)];
     const Link& link = m_links[static_cast<std::size_t>(q.link)];
-    VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
+    if (!v.boundary) {
+      VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
+      count_view(view, tags, region_vertices);
+      unoccluded = view.unoccluded;
+      return store_contour(view).form_factor(rec.unit_normal);
+    }
+    // A boundary vertex: the one-sided limit from inside its polygon, blocked by the whole scene
+    // (the link's list is complete for the link's receiver node, and v + δu may lie beside it)
+    LimitRegion limit = m_viewer.limit_region(element(src, q.s), v.p, v.u);
+    count_view(limit.region, tags, region_vertices);
+    for (Degeneracy g : limit.tags) tags.add(g);
+    unoccluded = limit.region.unoccluded;
+    return store_limit_contour(limit.region, src.normal, rec.normal, v.u).form_factor(rec.unit_normal);
+  }
+
+  static void count_view(const VisibleRegion& view, DegeneracyCounts& tags, std::uint64_t& region_vertices) {
     DegeneracyCounts d = view.degeneracies();
     for (Degeneracy g : DegeneracyCounts::all()) tags.add(g, d[g]);
     region_vertices += view.vertex_count();
-    unoccluded = view.unoccluded;
-    return store_contour(view).form_factor(rec.unit_normal);
   }
 
   /// Views not computed yet, on all threads; each request writes its own slot.
@@ -571,6 +609,16 @@ private:
     }
   }
 
+  /// Ward's operator at the current solution's adaptation (paper sec. 6.1: the log-average
+  /// without the primary sources); a scene where every polygon emits (a white furnace) has no such
+  /// surface, and adapts to all of them instead.
+  ToneMap oracle_tone_map() const {
+    SolutionMesh mesh = solution_mesh();
+    bool any_dark = std::find(mesh.triangle_emitter.begin(), mesh.triangle_emitter.end(), false) != mesh.triangle_emitter.end();
+    if (!any_dark) std::fill(mesh.triangle_emitter.begin(), mesh.triangle_emitter.end(), false);
+    return ToneMap::for_solution(mesh, m_o.tone);
+  }
+
   // --- Outputs ------------------------------------------------------------------------------
 
   SolutionMesh solution_mesh() const {
@@ -718,7 +766,7 @@ VdhrResult Solver::run() {
 
   m_stats.stop_reason = m_reflects ? "the iteration limit was reached" : "no surface reflects light: nothing to refine";
   for (int it = 1; m_reflects && it <= m_o.max_iterations; ++it) {
-    m_tone = ToneMap::for_solution(solution_mesh(), m_o.tone);
+    m_tone = oracle_tone_map();
     std::uint64_t refined = refine();
     change = gather();
     m_stats.iterations = it;

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include "support/build_kind.hpp"
+#include "support/furnace.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -66,6 +67,34 @@ TEST_CASE("vdhr: the first bounce at the Cornell box's original vertices is ρ �
   }
   CHECK(checked >= 40);
   CHECK(lit >= 10); // the floor, walls and blocks see the light from most original vertices
+}
+
+TEST_CASE("vdhr: white furnace, radiance Ke/(1-ρ) = 2 at every vertex, corners and edges included, to 1e-9",
+          "[radiosity][vdhr][furnace]") {
+  for (bool inner : {false, true}) {
+    INFO((inner ? "with the rotated inner box" : "empty box"));
+    VdhrOptions o = quick();
+    o.min_area = test::sanitized_build ? 1e-2 : 2e-3;
+    o.eps = 2e-4; // far below what can be seen here, so that the box is refined and edges get vertices
+    o.tolerance = 1e-12;
+    o.max_iterations = 100;
+    VdhrResult r = solve_vdhr(test::furnace(inner), o);
+    INFO(r.stats.stop_reason);
+    CHECK(r.stats.converged);
+    double worst = 0, worst_sum = 0;
+    int boundary = 0;
+    for (const VdhrVertex& v : r.vertices) {
+      for (double b : v.radiosity) worst = std::max(worst, std::abs(b / std::numbers::pi - 2));
+      worst_sum = std::max(worst_sum, std::abs(v.form_factor_sum - 1));
+      boundary += v.provenance.kind == ProvenanceKind::original;
+    }
+    INFO(r.vertices.size() << " vertices, worst |L - 2| " << worst << ", worst |ΣF - 1| " << worst_sum);
+    CHECK(r.vertices.size() > static_cast<std::size_t>(boundary)); // refined beyond the corners
+    CHECK(worst < 1e-9);
+    CHECK(worst_sum < 1e-12);
+    // A closed scene: nothing escapes
+    CHECK(r.energy.escaped_w < 1e-9 * r.energy.emitted_w);
+  }
 }
 
 TEST_CASE("vdhr: the same solution on one thread and on two", "[radiosity][vdhr][cornell]") {
