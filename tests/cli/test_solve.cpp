@@ -1,5 +1,6 @@
 // `penumbra solve` as a user meets it: the four output files, the report's fields, and bad options.
 #include "penumbra/io/png_writer.hpp"
+#include "support/build_kind.hpp"
 #include "support/run.hpp"
 
 #include <catch2/catch.hpp>
@@ -59,6 +60,30 @@ TEST_CASE("solve --method vdhr writes the outputs and a report of its links, vie
   for (const nlohmann::json& e : j["effects"]) said = said || e["name"] == "convergence";
   CHECK(said);
   fs::remove_all(out);
+}
+
+TEST_CASE("solve --method vdhr: the same report on a rerun and with --threads 1, apart from timings and memory",
+          "[cli][solve][vdhr][cornell]") {
+  auto report = [](int threads, const std::string& tag) {
+    fs::path out = fs::temp_directory_path() / ("penumbra-vdhr-det-" + tag + "-" + std::to_string(::getpid()));
+    RunResult r = run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --method vdhr --out " +
+                          shell_quote(out.string()) + " --min-area 0.01 --eps 0.05 --size 32x24 --quiet" +
+                          (sanitized_build ? " --max-iterations 1" : " --max-iterations 2") +
+                          " --threads " + std::to_string(threads));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    nlohmann::json j = nlohmann::json::parse(slurp(out / "report.json"));
+    std::string ply = slurp(out / "solution.ply");
+    fs::remove_all(out);
+    j.erase("timings");
+    j.erase("memory_peak_bytes");
+    j.erase("options"); // holds the thread count
+    return std::make_pair(j, ply);
+  };
+  auto two = report(2, "a"), again = report(2, "b"), one = report(1, "c");
+  CHECK(two.first == again.first);
+  CHECK(two.first == one.first);
+  CHECK(two.second == one.second); // the solution itself, byte for byte
 }
 
 TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {

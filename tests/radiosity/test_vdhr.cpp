@@ -149,6 +149,20 @@ TEST_CASE("vdhr: energy balance at convergence on the Cornell box", "[radiosity]
   INFO("emitted " << r.energy.emitted_w << " absorbed " << r.energy.absorbed_w << " escaped " << r.energy.escaped_w);
   CHECK(std::abs(balance) < 0.02);
   CHECK(r.energy.escaped_w > 0); // the box is open at the front
+  // Reciprocity of the polygon-level transfers, A_a F_ab = A_b F_ba, up to the linear
+  // interpolation of the vertices' exact point form factors over the leaves: worst near contacts
+  // (the floor and a block's face: F grows like log towards their common edge), so the test
+  // bounds the total imbalance and states the worst pair
+  double imbalance = 0, total = 0, worst = 0;
+  for (const auto& [key, ab] : r.area_form_factors) {
+    auto it = r.area_form_factors.find({key.second, key.first});
+    double ba = it == r.area_form_factors.end() ? 0 : it->second;
+    imbalance += std::abs(ab - ba) / 2;
+    total += ab;
+    worst = std::max(worst, std::abs(ab - ba) / std::max(ab, ba));
+  }
+  INFO("total imbalance " << imbalance / total << " of Σ A F, worst pair " << worst);
+  CHECK(imbalance < 0.15 * total);
 }
 
 TEST_CASE("vdhr: where nothing reflects, one gather of emission and no refinement", "[radiosity][vdhr][effects]") {
