@@ -104,7 +104,7 @@ TEST_CASE("path tracer: one unoccluded bounce is ρ·Ke·F with F in closed form
     RadianceEstimate e = tracer.radiance(Point_3{xy[0], xy[1], 0}, 1, spp, 11);
     INFO("at (" << to_real(xy[0]) << ", " << to_real(xy[1]) << "), F = " << f);
     check_within_error(e, one_bounce_radiance(f));
-    CHECK(e.std_error[0] < 0.01 * e.mean[0]);
+    CHECK(e.std_error[0] < (sanitized_build ? 0.03 : 0.01) * e.mean[0]); // √8 times fewer paths there
   }
   // A point of the emitter: its own Ke, and nothing it could reflect (Kd 0), so no variance
   RadianceEstimate light = tracer.radiance(Point_3{Rational(1, 2), Rational(1, 2), 1}, 0, 100, 1);
