@@ -325,13 +325,28 @@ private:
       unoccluded = view.unoccluded;
       return store_contour(view).form_factor(rec.unit_normal);
     }
-    // A boundary vertex: the one-sided limit from inside its polygon, blocked by the whole scene
-    // (the link's list is complete for the link's receiver node, and v + δu may lie beside it)
-    LimitRegion limit = m_viewer.limit_region(element(src, q.s), v.p, v.u);
+    // A boundary vertex: the one-sided limit from inside its polygon. The link's list is complete
+    // for the points of its receiver node; where v + δu lies beside the node, the whole scene blocks
+    LimitRegion limit = heads_into(rec, link.r, v) ? m_viewer.limit_region(element(src, q.s), v.p, v.u, link.blockers)
+                                                   : m_viewer.limit_region(element(src, q.s), v.p, v.u);
     count_view(limit.region, tags, region_vertices);
     for (Degeneracy g : limit.tags) tags.add(g);
     unoccluded = limit.region.unoccluded;
     return store_limit_contour(limit.region, src.normal, rec.normal, v.u).form_factor(rec.unit_normal);
+  }
+
+  /// Whether v + δu lies in triangle node r for every small δ > 0: v in its closed triangle, and u
+  /// pointing strictly inside across every edge whose line holds v. Exact, in the 2D frame.
+  static bool heads_into(const PolygonMesh& m, NodeId r, const Vertex& v) {
+    std::array<Point_2, 3> c = m.corners_2d(r);
+    const Point_2& q = m.h.vertex(v.id).position;
+    Point_2 ahead = project(v.p + v.u, m.axis, m.flip);
+    for (std::size_t k = 0; k < 3; ++k) {
+      Sign side = orientation(c[k], c[(k + 1) % 3], q);
+      if (side == Sign::negative) return false;
+      if (side == Sign::zero && orientation(c[k], c[(k + 1) % 3], ahead) != Sign::positive) return false;
+    }
+    return true;
   }
 
   static void count_view(const VisibleRegion& view, DegeneracyCounts& tags, std::uint64_t& region_vertices) {
@@ -511,14 +526,19 @@ private:
       if (!l.blockers.empty() && visible(rec.rho, bs, std::max(unoccluded(rec, centre, src, l.s), disk)) > m_o.eps)
         return Split::receiver;
     }
-    // Source refinement: the source was subdivided by another exchange and its parts differ
+    // Source refinement: the source was subdivided by another exchange and its radiosity varies
+    // visibly across it (its parts' means and its corners' values against its mean: a vertex
+    // gathers the mean, so a receiver close to a dark corner of a bright wall would see it bright)
     const auto& kids = src.h.children(l.s);
     if (!kids.empty()) {
       Rgb spread{0, 0, 0};
-      for (NodeId k : kids) {
-        Rgb bk = src.b_of(k);
-        for (std::size_t c = 0; c < 3; ++c) spread[c] = std::max(spread[c], std::abs(bk[c] - bs[c]));
-      }
+      auto widen = [&](const Rgb& b) {
+        for (std::size_t c = 0; c < 3; ++c) spread[c] = std::max(spread[c], std::abs(b[c] - bs[c]));
+      };
+      for (NodeId k : kids) widen(src.b_of(k));
+      for (const Point_3& p : element(src, l.s).points)
+        if (std::optional<VertexId> v = src.h.find_vertex(project(p, src.axis, src.flip)))
+          widen(m_vertices[static_cast<std::size_t>(src.vertex[*v])].b);
       double f = std::max(disk, unoccluded(rec, centre, src, l.s));
       if (visible(rec.rho, spread, f) > m_o.eps) return Split::source;
     }
