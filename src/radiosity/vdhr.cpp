@@ -11,8 +11,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -120,8 +122,8 @@ struct Vertex {
   Vector_3 u;
   bool boundary = false;
   Rgb b{}, b_previous{}, h{};
-  std::vector<PointLink> cache;  ///< every view computed at this vertex, by (source, node)
-  std::vector<std::size_t> gathered; ///< the cache entries of the current tiling
+  std::map<std::pair<int, NodeId>, double> cache; ///< the form factor of every view computed here, by (source, node)
+  std::vector<PointLink> gathered;                ///< the current tiling's elements and form factors
   double ff_sum = 0;
 };
 
@@ -393,14 +395,14 @@ private:
       if (mean(m_meshes[static_cast<std::size_t>(v.mesh)].rho) <= 0) continue;
       wanted[vi] = tiling(static_cast<int>(vi));
       for (const ViewRequest& q : wanted[vi])
-        if (!find_cached(v, q.source, q.s)) todo.push_back(q);
+        if (!v.cache.count({q.source, q.s})) todo.push_back(q);
     }
     std::vector<double> ff;
     auto t0 = Clock::now();
     compute_views(todo, ff);
     m_seconds_views += std::chrono::duration<double>(Clock::now() - t0).count();
     for (std::size_t i = 0; i < todo.size(); ++i)
-      m_vertices[static_cast<std::size_t>(todo[i].vertex)].cache.push_back({todo[i].source, todo[i].s, ff[i]});
+      m_vertices[static_cast<std::size_t>(todo[i].vertex)].cache.emplace(std::make_pair(todo[i].source, todo[i].s), ff[i]);
     // Sum with the radiosity pulled to each source element
     double change = 0, b_max = 0;
     for (std::size_t vi = 0; vi < m_vertices.size(); ++vi) {
@@ -411,9 +413,8 @@ private:
       v.ff_sum = 0;
       v.gathered.clear();
       for (const ViewRequest& q : wanted[vi]) {
-        std::size_t k = *find_cached(v, q.source, q.s);
-        v.gathered.push_back(k);
-        const PointLink& pl = v.cache[k];
+        v.gathered.push_back({q.source, q.s, v.cache.at({q.source, q.s})});
+        const PointLink& pl = v.gathered.back();
         Rgb bs = m_meshes[static_cast<std::size_t>(q.source)].b_of(q.s);
         for (std::size_t c = 0; c < 3; ++c) v.h[c] += pl.ff * bs[c];
         v.ff_sum += pl.ff;
@@ -426,12 +427,6 @@ private:
     }
     pull_all();
     return b_max > 0 ? change / b_max : 0;
-  }
-
-  static std::optional<std::size_t> find_cached(const Vertex& v, int source, NodeId s) {
-    for (std::size_t k = 0; k < v.cache.size(); ++k)
-      if (v.cache[k].source == source && v.cache[k].s == s) return k;
-    return std::nullopt;
   }
 
   /// Pull (Fig. 12): every node's radiosity, the area-weighted mean of its leaves' corner means.
@@ -453,11 +448,15 @@ private:
     return m_tone->display_value(m_tone->luminance(radiance));
   }
 
-  /// Unoccluded point form factor from x (on the receiver) to a source node, in double.
-  double unoccluded(const PolygonMesh& rec, const Vec3& x, const PolygonMesh& src, NodeId s) const {
-    Element e = element(src, s);
+  /// The source element's points in double, for the oracle's unoccluded form factors.
+  std::vector<Vec3> real_points(const PolygonMesh& src, NodeId s) const {
     std::vector<Vec3> pts;
-    for (const Point_3& p : e.points) pts.push_back(to_vec(p));
+    for (const Point_3& p : element(src, s).points) pts.push_back(to_vec(p));
+    return pts;
+  }
+
+  /// Unoccluded point form factor from x (on the receiver) to a source element, in double.
+  static double unoccluded(const PolygonMesh& rec, const Vec3& x, const PolygonMesh& src, std::span<const Vec3> pts) {
     // contour_form_factor_real takes at most 8 vertices: fan a larger (convex) element, the
     // contour integral being additive over the fan's triangles
     if (pts.size() <= 8) return contour_form_factor_real(pts, src.unit_normal, x, rec.unit_normal);
@@ -479,69 +478,91 @@ private:
 
   enum class Split { none, receiver, source };
 
+  /// What the oracle measures of a link, in double: the receiver's corners and centre, the source
+  /// element's points, both areas, the disk-disk estimate and the unoccluded form factor at the centre.
+  struct LinkGeometry {
+    std::array<Vec3, 3> corner{};
+    Vec3 centre{};
+    std::vector<Vec3> source;
+    double area_r = 0, area_s = 0, disk = 0, f_centre = 0;
+    bool near = false; ///< closer than their sizes: the disk formula's cosines at the centres say little
+  };
+
+  LinkGeometry geometry(const Link& l) const {
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
+    const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
+    LinkGeometry g;
+    const auto& rc = rec.h.corners(l.r);
+    for (std::size_t k = 0; k < 3; ++k) g.corner[k] = to_vec(rec.lifted[rc[k]]);
+    for (std::size_t i = 0; i < 3; ++i) g.centre[i] = (g.corner[0][i] + g.corner[1][i] + g.corner[2][i]) / 3;
+    g.source = real_points(src, l.s);
+    g.area_r = rec.area(l.r);
+    g.area_s = l.s == src.h.root() ? m_scene.polygons[static_cast<std::size_t>(src.index)].area : src.area(l.s);
+    // Disk-disk estimate [HSA91] between the centres
+    Vec3 sc{0, 0, 0};
+    for (const Vec3& p : g.source)
+      for (std::size_t i = 0; i < 3; ++i) sc[i] += p[i] / static_cast<double>(g.source.size());
+    Vec3 d{sc[0] - g.centre[0], sc[1] - g.centre[1], sc[2] - g.centre[2]};
+    double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r = std::sqrt(r2);
+    double cos_r = std::max(0.0, (d[0] * rec.unit_normal[0] + d[1] * rec.unit_normal[1] + d[2] * rec.unit_normal[2]) / r);
+    double cos_s = std::max(0.0, -(d[0] * src.unit_normal[0] + d[1] * src.unit_normal[1] + d[2] * src.unit_normal[2]) / r);
+    g.disk = g.area_s * cos_r * cos_s / (std::numbers::pi * r2 + g.area_s);
+    g.near = r2 < 4 * (g.area_r + g.area_s);
+    g.f_centre = unoccluded(rec, g.centre, src, g.source);
+    return g;
+  }
+
+  /// The radiometric oracle: the largest difference between the unoccluded form factor at the
+  /// receiver's centre and edge midpoints and its linear interpolation from the corners.
+  static double interpolation_error(const PolygonMesh& rec, const PolygonMesh& src, const LinkGeometry& g) {
+    std::array<double, 3> fc;
+    for (std::size_t k = 0; k < 3; ++k) fc[k] = unoccluded(rec, g.corner[k], src, g.source);
+    double worst = std::abs(g.f_centre - (fc[0] + fc[1] + fc[2]) / 3);
+    for (std::size_t k = 0; k < 3; ++k) {
+      Vec3 mid;
+      for (std::size_t i = 0; i < 3; ++i) mid[i] = (g.corner[k][i] + g.corner[(k + 1) % 3][i]) / 2;
+      worst = std::max(worst, std::abs(unoccluded(rec, mid, src, g.source) - (fc[k] + fc[(k + 1) % 3]) / 2));
+    }
+    return worst;
+  }
+
+  /// How far the radiosity of a subdivided source node strays from its mean: its parts' means and
+  /// its corners' values (a vertex gathers the mean, so a receiver close to a dark corner of a
+  /// bright wall would see it bright). Zero for a leaf: it cannot be refined.
+  Rgb source_spread(const PolygonMesh& src, NodeId s) const {
+    Rgb spread{0, 0, 0};
+    const auto& kids = src.h.children(s);
+    if (kids.empty()) return spread;
+    Rgb bs = src.b_of(s);
+    auto widen = [&](const Rgb& b) {
+      for (std::size_t c = 0; c < 3; ++c) spread[c] = std::max(spread[c], std::abs(b[c] - bs[c]));
+    };
+    for (NodeId k : kids) widen(src.b_of(k));
+    for (const Point_3& p : element(src, s).points)
+      if (std::optional<VertexId> v = src.h.find_vertex(project(p, src.axis, src.flip)))
+        widen(m_vertices[static_cast<std::size_t>(src.vertex[*v])].b);
+    return spread;
+  }
+
   /// The perceptual oracle for one link (paper sec. 6.3): the disk-disk estimate prunes; the
   /// radiometric oracle compares the unoccluded form factor at the centre and edge midpoints with
   /// its linear interpolation; the minimal visibility oracle refines a link that something may
-  /// block if its unoccluded transfer is visible; a subdivided source whose children differ
+  /// block if its unoccluded transfer is visible; a subdivided source whose radiosity varies
   /// visibly is refined.
   Split oracle(const Link& l) const {
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
     if (saturated(rec)) return Split::none;
     Rgb bs = src.b_of(l.s);
-    const auto& rc = rec.h.corners(l.r);
-    std::array<Vec3, 3> corner;
-    for (std::size_t k = 0; k < 3; ++k) corner[k] = to_vec(rec.lifted[rc[k]]);
-    Vec3 centre;
-    for (std::size_t i = 0; i < 3; ++i) centre[i] = (corner[0][i] + corner[1][i] + corner[2][i]) / 3;
-    double area_r = rec.area(l.r);
-    double area_s = l.s == src.h.root() ? m_scene.polygons[static_cast<std::size_t>(src.index)].area : src.area(l.s);
-    // Disk-disk estimate [HSA91] between the centres
-    Element se = element(src, l.s);
-    Vec3 sc{0, 0, 0};
-    for (const Point_3& p : se.points)
-      for (std::size_t i = 0; i < 3; ++i) sc[i] += to_real(p.x) * (i == 0) + to_real(p.y) * (i == 1) + to_real(p.z) * (i == 2);
-    for (double& x : sc) x /= static_cast<double>(se.points.size());
-    Vec3 d{sc[0] - centre[0], sc[1] - centre[1], sc[2] - centre[2]};
-    double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r = std::sqrt(r2);
-    double cos_r = std::max(0.0, (d[0] * rec.unit_normal[0] + d[1] * rec.unit_normal[1] + d[2] * rec.unit_normal[2]) / r);
-    double cos_s = std::max(0.0, -(d[0] * src.unit_normal[0] + d[1] * src.unit_normal[1] + d[2] * src.unit_normal[2]) / r);
-    double disk = area_s * cos_r * cos_s / (std::numbers::pi * r2 + area_s);
-    // Near (or touching) pairs: the disk formula's cosines at the centres say little
-    bool near = r2 < 4 * (area_r + area_s);
-    if (!near && visible(rec.rho, bs, disk) < m_o.eps) return Split::none;
-    bool can_split_r = area_r / 4 >= m_min_area && rec.h.level(l.r) < 16;
+    LinkGeometry g = geometry(l);
+    if (!g.near && visible(rec.rho, bs, g.disk) < m_o.eps) return Split::none;
+    bool can_split_r = g.area_r / 4 >= m_min_area && rec.h.level(l.r) < 16;
     if (can_split_r) {
-      // Radiometric oracle: centre and edge midpoints against the interpolated corners
-      std::array<double, 3> fc;
-      for (std::size_t k = 0; k < 3; ++k) fc[k] = unoccluded(rec, corner[k], src, l.s);
-      double worst = std::abs(unoccluded(rec, centre, src, l.s) - (fc[0] + fc[1] + fc[2]) / 3);
-      for (std::size_t k = 0; k < 3; ++k) {
-        Vec3 mid;
-        for (std::size_t i = 0; i < 3; ++i) mid[i] = (corner[k][i] + corner[(k + 1) % 3][i]) / 2;
-        worst = std::max(worst, std::abs(unoccluded(rec, mid, src, l.s) - (fc[k] + fc[(k + 1) % 3]) / 2));
-      }
-      if (visible(rec.rho, bs, worst) > m_o.eps) return Split::receiver;
+      if (visible(rec.rho, bs, interpolation_error(rec, src, g)) > m_o.eps) return Split::receiver;
       // Minimal visibility oracle: something may block, and what it could hide is visible
-      if (!l.blockers.empty() && visible(rec.rho, bs, std::max(unoccluded(rec, centre, src, l.s), disk)) > m_o.eps)
-        return Split::receiver;
+      if (!l.blockers.empty() && visible(rec.rho, bs, std::max(g.f_centre, g.disk)) > m_o.eps) return Split::receiver;
     }
-    // Source refinement: the source was subdivided by another exchange and its radiosity varies
-    // visibly across it (its parts' means and its corners' values against its mean: a vertex
-    // gathers the mean, so a receiver close to a dark corner of a bright wall would see it bright)
-    const auto& kids = src.h.children(l.s);
-    if (!kids.empty()) {
-      Rgb spread{0, 0, 0};
-      auto widen = [&](const Rgb& b) {
-        for (std::size_t c = 0; c < 3; ++c) spread[c] = std::max(spread[c], std::abs(b[c] - bs[c]));
-      };
-      for (NodeId k : kids) widen(src.b_of(k));
-      for (const Point_3& p : element(src, l.s).points)
-        if (std::optional<VertexId> v = src.h.find_vertex(project(p, src.axis, src.flip)))
-          widen(m_vertices[static_cast<std::size_t>(src.vertex[*v])].b);
-      double f = std::max(disk, unoccluded(rec, centre, src, l.s));
-      if (visible(rec.rho, spread, f) > m_o.eps) return Split::source;
-    }
+    if (visible(rec.rho, source_spread(src, l.s), std::max(g.disk, g.f_centre)) > m_o.eps) return Split::source;
     return Split::none;
   }
 
@@ -710,7 +731,7 @@ void Solver::energy(VdhrResult& out) const {
       std::map<int, double> f;
       for (VertexId v : c) {
         const Vertex& x = m_vertices[static_cast<std::size_t>(m.vertex[v])];
-        for (std::size_t k : x.gathered) f[x.cache[k].source] += x.cache[k].ff / 3;
+        for (const PointLink& pl : x.gathered) f[pl.source] += pl.ff / 3;
       }
       for (const auto& [s, value] : f) out.area_form_factors[{m.index, s}] += a * value;
     }
