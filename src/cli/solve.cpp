@@ -111,6 +111,7 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("pairs.unoccluded", s.pairs_unoccluded);
   report.add_count("pairs.maybe_occluded", s.pairs_maybe_occluded);
   report.add_count("pairs.black_receiver", s.pairs_black_receiver);
+  report.add_count("contact_segments", s.contact_segments);
   report.degeneracies = s.degeneracies;
   report.effects = result.effects;
   report.effects.push_back({"convergence", s.converged, static_cast<std::uint64_t>(s.iterations), s.stop_reason});

@@ -3,7 +3,9 @@
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/point_query.hpp"
+#include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/mesh/push_pull.hpp"
+#include "penumbra/scene/contacts.hpp"
 #include "penumbra/scene/point_location.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/visible_region.hpp"
@@ -163,7 +165,53 @@ private:
       m_meshes.push_back(std::move(m));
       m_total_area += p.area;
     }
+    insert_contacts();
     for (PolygonMesh& m : m_meshes) add_new_vertices(m);
+  }
+
+  /// Where two polygons touch, the radiosity of each may jump (paper sec. 7.1: a box on a floor
+  /// darkens the floor under it, not beside it): every contact segment inside a polygon, and the
+  /// outline of a coplanar polygon flush with it, become constrained segments of its level-0 CDT,
+  /// so that no triangle interpolates across them. Exact; the vertices record the touching polygon.
+  void insert_contacts() {
+    auto insert = [&](PolygonMesh& m, int other, const Point_3& a, const Point_3& b) {
+      Point_2 a2 = project(a, m.axis, m.flip), b2 = project(b, m.axis, m.flip);
+      if (a2 == b2) return;
+      Provenance why{ProvenanceKind::event, {static_cast<std::uint32_t>(m_scene.polygons[static_cast<std::size_t>(other)].number)}};
+      m.h.insert_segment(a2, b2, why);
+      ++m_stats.contact_segments;
+    };
+    for (const Contact& c : find_contacts(m_scene)) {
+      for (auto [receiver, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}}) {
+        PolygonMesh& m = m_meshes[static_cast<std::size_t>(receiver)];
+        if (c.kind == ContactKind::segment && c.locus.size() == 2) {
+          insert(m, other, c.locus[0], c.locus[1]);
+        } else if (c.kind == ContactKind::overlap) {
+          // The other polygon's edges that lie in this one (a light in its ceiling)
+          std::vector<Point_2> outline;
+          for (const Point_3& q : m_scene.points_of(m_scene.polygons[static_cast<std::size_t>(receiver)]))
+            outline.push_back(project(q, m.axis, m.flip));
+          std::vector<Point_3> pts = m_scene.points_of(m_scene.polygons[static_cast<std::size_t>(other)]);
+          auto inside = [&](const Point_3& q) {
+            return bounded_side(outline, project(q, m.axis, m.flip)) != BoundedSide::outside;
+          };
+          for (std::size_t k = 0; k < pts.size(); ++k)
+            if (inside(pts[k]) && inside(pts[(k + 1) % pts.size()]) && is_convex_outline(outline))
+              insert(m, other, pts[k], pts[(k + 1) % pts.size()]);
+        }
+      }
+    }
+  }
+
+  /// Whether a simple polygon is convex (exact): then a segment with both ends in it lies in it.
+  static bool is_convex_outline(const std::vector<Point_2>& q) {
+    int sign = 0;
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      int o = static_cast<int>(orientation(q[k], q[(k + 1) % q.size()], q[(k + 2) % q.size()]));
+      if (o != 0 && sign != 0 && o != sign) return false;
+      if (o != 0) sign = o;
+    }
+    return true;
   }
 
   /// Vertex records for the vertices the hierarchy gained; their radiosity starts as the linear
@@ -197,17 +245,53 @@ private:
   /// polygon's boundary, or in the closed region of another polygon (a contact, a coplanar face).
   void place(const PolygonMesh& m, Vertex& x) const {
     const Point_2& q = m.h.vertex(x.id).position;
-    NodeId leaf = m.h.locate(q).front();
-    std::array<Point_2, 3> c = m.corners_2d(leaf);
-    Point_2 centre{(c[0].x + c[1].x + c[2].x) / 3, (c[0].y + c[1].y + c[2].y) / 3};
-    x.u = m.lift(centre) - x.p;
     std::vector<Point_3> pts = m_scene.points_of(m_scene.polygons[static_cast<std::size_t>(m.index)]);
     for (std::size_t k = 0; k < pts.size() && !x.boundary; ++k) {
       const Point_3 &a = pts[k], &b = pts[(k + 1) % pts.size()];
       x.boundary = collinear(a, b, x.p) && dot(x.p - a, b - a) >= 0 && dot(x.p - b, a - b) >= 0;
     }
-    if (!x.boundary)
-      for (int other : polygons_containing(m_scene, x.p)) x.boundary = x.boundary || other != m.index;
+    // The polygons standing on it here (not in its plane): the limit is taken on their front side,
+    // the side that can be seen (a floor vertex at a box's foot takes the floor's value beside the
+    // box, not under it)
+    std::vector<const Polygon*> standing;
+    for (int other : polygons_containing(m_scene, x.p)) {
+      if (other == m.index) continue;
+      x.boundary = true;
+      const Polygon& o = m_scene.polygons[static_cast<std::size_t>(other)];
+      if (!cross(o.normal, m.normal).is_zero()) standing.push_back(&o);
+    }
+    auto in_front = [&](const Vector_3& u) {
+      return std::all_of(standing.begin(), standing.end(), [&](const Polygon* o) { return sgn(dot(o->normal, u)) > 0; });
+    };
+    // Toward the centre of a leaf around the vertex, the first in front of every standing polygon
+    std::vector<NodeId> around = m.h.locate(q);
+    for (NodeId leaf : around) {
+      std::array<Point_2, 3> c = m.corners_2d(leaf);
+      Point_2 centre{(c[0].x + c[1].x + c[2].x) / 3, (c[0].y + c[1].y + c[2].y) / 3};
+      Vector_3 u = m.lift(centre) - x.p;
+      if (leaf == around.front()) x.u = u;
+      if (in_front(u)) {
+        x.u = u;
+        return;
+      }
+    }
+    // At a box's corner no leaf's centre may lie in the wedge in front of both faces: take the sum
+    // of their normals, in the receiver's plane, if it points into a leaf
+    Vector_3 sum{0, 0, 0};
+    for (const Polygon* o : standing) sum = sum + (o->normal - (dot(o->normal, m.normal) / dot(m.normal, m.normal)) * m.normal);
+    if (standing.empty() || !in_front(sum)) return;
+    const Point_2 ahead = project(x.p + sum, m.axis, m.flip);
+    for (NodeId leaf : around) {
+      const auto& c = m.h.corners(leaf);
+      for (std::size_t k = 0; k < 3; ++k) {
+        if (c[k] != x.id) continue;
+        const Point_2 &a = m.h.vertex(c[(k + 1) % 3]).position, &b = m.h.vertex(c[(k + 2) % 3]).position;
+        if (orientation(q, a, ahead) == Sign::positive && orientation(q, ahead, b) == Sign::positive) {
+          x.u = sum;
+          return;
+        }
+      }
+    }
   }
 
   Element element(const PolygonMesh& m, NodeId n) const {
@@ -750,6 +834,9 @@ void Solver::effects(VdhrResult& out) const {
                          "exact plane test: no point of one is in front of the other"});
   out.effects.push_back({"transfers to polygons that reflect nothing", false, s.pairs_black_receiver,
                          "Kd = 0: the receiver's radiosity is its emission whatever arrives"});
+  out.effects.push_back({"radiosity jumps where polygons touch", s.contact_segments > 0, s.contact_segments,
+                         s.contact_segments > 0 ? "contact segments and flush outlines are constraints of the level-0 meshes"
+                                                : "no polygons touch along a segment or overlap"});
   out.effects.push_back({"occlusion in views at vertices", true, s.views - s.views_unoccluded,
                          "a polygon of the link's complete blocker list hides part of the source element"});
   out.effects.push_back({"occlusion in views at vertices", false, s.views_unoccluded,

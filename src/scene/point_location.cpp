@@ -23,10 +23,22 @@ std::vector<int> polygons_containing(const Scene& scene, const Point_3& p) {
 
 PointLocation locate_point(const Scene& scene, const Point_3& p, const Vector_3& n) {
   if (n.is_zero()) throw std::invalid_argument("locate_point: zero normal");
+  // Among the polygons holding p whose front faces n, the one whose normal m is most nearly along
+  // n: the largest cos² = (m·n)² / |m|² (|n| is common), compared exactly; ties keep the first
   PointLocation out;
+  Rational best_num = 0, best_den = 1;
   for (int i : polygons_containing(scene, p)) {
-    if (sgn(dot(scene.polygons[static_cast<std::size_t>(i)].normal, n)) > 0) return {PointLocation::Kind::on_front, i};
-    out.kind = PointLocation::Kind::facing_away;
+    const Vector_3& m = scene.polygons[static_cast<std::size_t>(i)].normal;
+    const Rational d = dot(m, n);
+    if (sgn(d) <= 0) {
+      if (out.kind == PointLocation::Kind::off_surface) out.kind = PointLocation::Kind::facing_away;
+      continue;
+    }
+    const Rational num = d * d, den = dot(m, m);
+    if (out.kind != PointLocation::Kind::on_front || num * best_den > best_num * den) {
+      out = {PointLocation::Kind::on_front, i};
+      best_num = num, best_den = den;
+    }
   }
   return out;
 }

@@ -6,6 +6,7 @@
 #include "penumbra/radiosity/vdhr.hpp"
 #include "penumbra/scene/cornell_box.hpp"
 #include "penumbra/scene/obj_loader.hpp"
+#include "penumbra/scene/point_location.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -31,7 +32,7 @@ VdhrOptions quick() {
 
 } // namespace
 
-TEST_CASE("vdhr: the first bounce at the Cornell box's original vertices is ρ Σ_s F(v, s) π Ke(s) of the exact method",
+TEST_CASE("vdhr: the first bounce at the Cornell box's level-0 vertices (corners, contact ends) is ρ Σ_s F(v, s) π Ke(s) of the exact method",
           "[radiosity][vdhr][cornell]") {
   Scene scene = cornell_box();
   VdhrOptions o;
@@ -44,8 +45,12 @@ TEST_CASE("vdhr: the first bounce at the Cornell box's original vertices is ρ �
   std::set<int> emitter_numbers;
   for (int e : emitters) emitter_numbers.insert(scene.polygons[static_cast<std::size_t>(e)].number);
   int checked = 0, lit = 0;
+  int contacts = 0;
   for (const VdhrVertex& v : r.vertices) {
-    CHECK(v.provenance.kind == ProvenanceKind::original);
+    // The level-0 vertices: the polygons' corners, and the ends of the contacts made constraints
+    // (the blocks' feet on the floor, the light's corners in the ceiling)
+    if (v.provenance.kind == ProvenanceKind::event) ++contacts;
+    else CHECK(v.provenance.kind == ProvenanceKind::original);
     const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
     const Material& m = scene.materials[static_cast<std::size_t>(poly.material)];
     std::array<double, 3> expected{0, 0, 0};
@@ -67,6 +72,7 @@ TEST_CASE("vdhr: the first bounce at the Cornell box's original vertices is ρ �
   }
   CHECK(checked >= 40);
   CHECK(lit >= 10); // the floor, walls and blocks see the light from most original vertices
+  CHECK(contacts == 12); // 4 + 4 block corners on the floor, 4 light corners in the ceiling
 }
 
 TEST_CASE("vdhr: white furnace, radiance Ke/(1-ρ) = 2 at every vertex, corners and edges included, to 1e-9",
@@ -118,7 +124,7 @@ TEST_CASE("vdhr: the same solution on one thread and on two", "[radiosity][vdhr]
 TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[radiosity][vdhr][cornell]") {
   Scene scene = cornell_box();
   VdhrResult r = solve_vdhr(scene, quick());
-  int grid = 0;
+  int grid = 0, contacts = 0;
   for (const VdhrVertex& v : r.vertices) {
     const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
     std::vector<Point_3> pts = scene.points_of(poly);
@@ -126,7 +132,16 @@ TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[
     CHECK(sgn(dot(poly.normal, v.position - pts[0])) == 0); // exactly on the plane
     bool corner = std::find(pts.begin(), pts.end(), v.position) != pts.end();
     if (v.provenance.kind == ProvenanceKind::original) CHECK(corner);
-    else {
+    else if (v.provenance.kind == ProvenanceKind::event) {
+      // On a contact made a constraint: the generator is a polygon that holds the vertex too
+      REQUIRE(v.provenance.generators.size() == 1);
+      bool held = false;
+      for (int other : polygons_containing(scene, v.position))
+        held = held || (other != v.polygon && scene.polygons[static_cast<std::size_t>(other)].number ==
+                                                  static_cast<int>(v.provenance.generators[0]));
+      CHECK(held);
+      ++contacts;
+    } else {
       CHECK(v.provenance.kind == ProvenanceKind::grid);
       CHECK_FALSE(corner);
       ++grid;
@@ -134,6 +149,7 @@ TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[
     for (double b : v.radiosity) CHECK(std::isfinite(b));
   }
   CHECK(grid > 0);
+  CHECK(contacts >= 12);
   CHECK(r.mesh.triangles.size() == r.stats.leaves);
 }
 

@@ -8,6 +8,7 @@
 
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/render/path_tracer.hpp"
+#include "penumbra/scene/cornell_box.hpp"
 #include "penumbra/scene/point_location.hpp"
 
 #include <catch2/catch.hpp>
@@ -180,4 +181,25 @@ TEST_CASE("locate_point: the polygon a point lies on, exactly, facing its normal
   CHECK(locate_point(scene, Point_3{2, 2, 0}, Vector_3{1, 1, 1}).polygon == 1); // a corner: closed region
   CHECK(locate_point(scene, Point_3{3, 0, 0}, Vector_3{0, 0, 1}).kind == PointLocation::Kind::off_surface);
   CHECK_THROWS_AS(locate_point(scene, centre, Vector_3{0, 0, 0}), std::invalid_argument);
+}
+
+TEST_CASE("locate_point: at a corner two polygons share, the one whose normal the point carries", "[reference][scene]") {
+  // The Cornell red wall leans out, so its normal faces up a little: the floor's front also faces it
+  Scene scene = cornell_box();
+  const Point_3 corner{Rational(5528, 10), 0, 0};
+  std::vector<int> holding = polygons_containing(scene, corner);
+  REQUIRE(holding.size() >= 2);
+  for (int i : holding) {
+    const Vector_3& n = scene.polygons[static_cast<std::size_t>(i)].normal;
+    PointLocation at = locate_point(scene, corner, n);
+    REQUIRE(at.kind == PointLocation::Kind::on_front);
+    CHECK(at.polygon == i);
+    // A normal rounded to a few digits still picks the same polygon
+    const double len = std::sqrt(to_real(dot(n, n)));
+    auto rounded = [&](const Rational& c) { return Rational(static_cast<long>(std::lround(to_real(c) / len * 1e4)), 10000); };
+    // (the red wall's two parts, split because it is not planar, may swap: the same scene polygon)
+    PointLocation near = locate_point(scene, corner, Vector_3{rounded(n.x), rounded(n.y), rounded(n.z)});
+    REQUIRE(near.kind == PointLocation::Kind::on_front);
+    CHECK(scene.polygons[static_cast<std::size_t>(near.polygon)].number == scene.polygons[static_cast<std::size_t>(i)].number);
+  }
 }

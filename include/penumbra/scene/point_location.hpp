@@ -25,8 +25,10 @@ struct PointLocation {
   int polygon = -1; ///< on_front: the first such polygon (index into Scene::polygons); else -1
 };
 
-/// The first polygon (in Scene::polygons order, so by number and part) whose closed region holds p
-/// and whose front faces n. Exact. Throws std::invalid_argument if n is zero.
+/// Among the polygons whose closed region holds p and whose front faces n, the one whose normal is
+/// most nearly along n (at a corner shared by a floor and a slightly tilted wall, a point given with
+/// the wall's normal is the wall's); ties go to the first in Scene::polygons order (by number and
+/// part). Exact. Throws std::invalid_argument if n is zero.
 PointLocation locate_point(const Scene& scene, const Point_3& p, const Vector_3& n);
 
 } // namespace penumbra
