@@ -48,6 +48,7 @@ penumbra_module(view
 penumbra_module(formfactor
   SOURCES formfactor/contour.cpp formfactor/contour_mpfr.cpp formfactor/ray_caster.cpp
           formfactor/point_query.cpp formfactor/contour_real.cpp formfactor/embree_scene.cpp
+          formfactor/kernel_moment.cpp
   DEPS penumbra_exact penumbra_scene penumbra_view penumbra_skeleton Boost::headers ${MPFR_LIBRARY} embree)
 
 penumbra_module(radiosity

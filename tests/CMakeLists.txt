@@ -37,6 +37,7 @@ add_executable(penumbra_tests
   regression/test_closure.cpp
   regression/test_generated_degeneracies.cpp
   formfactor/test_contour.cpp
+  formfactor/test_kernel_moment.cpp
   formfactor/test_limit_form_factor.cpp
   formfactor/test_precision.cpp
   formfactor/test_ray_caster.cpp

@@ -2,6 +2,7 @@
 
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
+#include "penumbra/formfactor/kernel_moment.hpp"
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/mesh/push_pull.hpp"
@@ -69,6 +70,8 @@ struct PolygonMesh {
   std::vector<Point_3> lifted;     ///< per VertexId: the exact 3D point
   std::vector<int> vertex;         ///< per VertexId: index into Solver::m_vertices
   std::vector<std::vector<Real>> node_b; ///< per NodeId: pulled radiosity (3 channels)
+  std::vector<Vec3> node_centre;          ///< per NodeId: area centroid
+  std::vector<std::array<Vec3, 3>> node_slope; ///< per NodeId and channel: area mean of the leaves' gradients of B
   std::vector<std::vector<int>> links_at; ///< per NodeId: links received there
 
   PolygonMesh(int i, const Polygon& p, std::vector<Point_2> flat, int ax, bool fl)
@@ -96,6 +99,24 @@ struct PolygonMesh {
     return triangle_area(to_vec(lifted[c[0]]), to_vec(lifted[c[1]]), to_vec(lifted[c[2]]));
   }
   Rgb b_of(NodeId n) const { return {node_b[n][0], node_b[n][1], node_b[n][2]}; }
+  /// The radiosity a viewpoint gathers from node n: the mean, corrected by the node's slope to the
+  /// point its kernel weighs (exact for B linear over n), never below 0.
+  Rgb b_seen(NodeId n, const std::optional<Vec3>& weighted_centre) const {
+    Rgb b = b_of(n);
+    if (!weighted_centre) return b;
+    Vec3 d{(*weighted_centre)[0] - node_centre[n][0], (*weighted_centre)[1] - node_centre[n][1],
+           (*weighted_centre)[2] - node_centre[n][2]};
+    for (std::size_t c = 0; c < 3; ++c)
+      b[c] = std::max(0.0, b[c] + node_slope[n][c][0] * d[0] + node_slope[n][c][1] * d[1] + node_slope[n][c][2] * d[2]);
+    return b;
+  }
+};
+
+/// A view computed at a vertex: its form factor, and where in the source element its kernel
+/// weighs (empty where it cannot be said: a one-sided limit in the source's plane).
+struct ViewValue {
+  double ff = 0;
+  std::optional<Vec3> weighted_centre;
 };
 
 /// A polygon-polygon link (paper sec. 4.2.3): the receiver node gathers from the source node.
@@ -124,7 +145,7 @@ struct Vertex {
   Vector_3 u;
   bool boundary = false;
   Rgb b{}, b_previous{}, h{};
-  std::map<std::pair<int, NodeId>, double> cache; ///< the form factor of every view computed here, by (source, node)
+  std::map<std::pair<int, NodeId>, ViewValue> cache; ///< every view computed here, by (source, node)
   std::vector<PointLink> gathered;                ///< the current tiling's elements and form factors
   double ff_sum = 0;
 };
@@ -400,7 +421,7 @@ private:
     return out;
   }
 
-  double compute_view(const ViewRequest& q, DegeneracyCounts& tags, std::uint64_t& region_vertices, bool& unoccluded) const {
+  ViewValue compute_view(const ViewRequest& q, DegeneracyCounts& tags, std::uint64_t& region_vertices, bool& unoccluded) const {
     const Vertex& v = m_vertices[static_cast<std::size_t>(q.vertex)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(q.source)];
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(v.mesh)];
@@ -409,7 +430,7 @@ private:
       VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
       count_view(view, tags, region_vertices);
       unoccluded = view.unoccluded;
-      return store_contour(view).form_factor(rec.unit_normal);
+      return {store_contour(view).form_factor(rec.unit_normal), weighted_centre(view, src, rec)};
     }
     // A boundary vertex: the one-sided limit from inside its polygon. The link's list is complete
     // for the points of its receiver node; where v + δu lies beside the node, the whole scene blocks
@@ -418,7 +439,19 @@ private:
     count_view(limit.region, tags, region_vertices);
     for (Degeneracy g : limit.tags) tags.add(g);
     unoccluded = limit.region.unoccluded;
-    return store_limit_contour(limit.region, src.normal, rec.normal, v.u).form_factor(rec.unit_normal);
+    const bool in_front = limit.rule == LimitRule::ordinary || limit.rule == LimitRule::touching;
+    return {store_limit_contour(limit.region, src.normal, rec.normal, v.u).form_factor(rec.unit_normal),
+            in_front ? weighted_centre(limit.region, src, rec) : std::nullopt};
+  }
+
+  /// The kernel-weighted centroid of a view's region, from its viewpoint (strictly in front).
+  static std::optional<Vec3> weighted_centre(const VisibleRegion& view, const PolygonMesh& src, const PolygonMesh& rec) {
+    std::vector<std::vector<Vec3>> loops;
+    for (const std::vector<Point_3>& loop : view.point_loops()) {
+      loops.emplace_back();
+      for (const Point_3& p : loop) loops.back().push_back(to_vec(p));
+    }
+    return kernel_centroid(loops, src.unit_normal, to_vec(view.viewpoint), rec.unit_normal);
   }
 
   /// Whether v + δu lies in triangle node r for every small δ > 0: v in its closed triangle, and u
@@ -442,8 +475,8 @@ private:
   }
 
   /// Views not computed yet, on all threads; each request writes its own slot.
-  void compute_views(const std::vector<ViewRequest>& todo, std::vector<double>& ff) {
-    ff.assign(todo.size(), 0);
+  void compute_views(const std::vector<ViewRequest>& todo, std::vector<ViewValue>& ff) {
+    ff.assign(todo.size(), ViewValue{});
     int threads = std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size())));
     std::vector<DegeneracyCounts> tags(static_cast<std::size_t>(threads));
     std::vector<std::uint64_t> region_vertices(static_cast<std::size_t>(threads), 0), unoccluded(static_cast<std::size_t>(threads), 0);
@@ -481,7 +514,7 @@ private:
       for (const ViewRequest& q : wanted[vi])
         if (!v.cache.count({q.source, q.s})) todo.push_back(q);
     }
-    std::vector<double> ff;
+    std::vector<ViewValue> ff;
     auto t0 = Clock::now();
     compute_views(todo, ff);
     m_seconds_views += std::chrono::duration<double>(Clock::now() - t0).count();
@@ -497,9 +530,10 @@ private:
       v.ff_sum = 0;
       v.gathered.clear();
       for (const ViewRequest& q : wanted[vi]) {
-        v.gathered.push_back({q.source, q.s, v.cache.at({q.source, q.s})});
+        const ViewValue& seen = v.cache.at({q.source, q.s});
+        v.gathered.push_back({q.source, q.s, seen.ff});
         const PointLink& pl = v.gathered.back();
-        Rgb bs = m_meshes[static_cast<std::size_t>(q.source)].b_of(q.s);
+        Rgb bs = m_meshes[static_cast<std::size_t>(q.source)].b_seen(q.s, seen.weighted_centre);
         for (std::size_t c = 0; c < 3; ++c) v.h[c] += pl.ff * bs[c];
         v.ff_sum += pl.ff;
       }
@@ -520,7 +554,53 @@ private:
       for (VertexId v = 0; v < m.h.vertex_count(); ++v)
         for (std::size_t c = 0; c < 3; ++c) f.at(v, c) = m_vertices[static_cast<std::size_t>(m.vertex[v])].b[c];
       m.node_b = pull(m.h, f);
+      slopes(m);
     }
+  }
+
+  /// Every node's area centroid and slope: a leaf's gradient of its linear B, a subdivided node's
+  /// the area mean of its children's (what a linear fit over it sees; a peak inside averages out).
+  void slopes(PolygonMesh& m) const {
+    m.node_centre.assign(m.node_b.size(), Vec3{0, 0, 0});
+    m.node_slope.assign(m.node_b.size(), std::array<Vec3, 3>{});
+    auto visit = [&](auto& self, NodeId n) -> double {
+      if (m.h.is_leaf(n)) {
+        const auto& c = m.h.corners(n);
+        std::array<Vec3, 3> p;
+        for (std::size_t k = 0; k < 3; ++k) p[k] = to_vec(m.lifted[c[k]]);
+        const Vec3 e1{p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]}, e2{p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+        const Vec3 nrm{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        const double n2 = nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2];
+        for (std::size_t i = 0; i < 3; ++i) m.node_centre[n][i] = (p[0][i] + p[1][i] + p[2][i]) / 3;
+        if (!(n2 > 0)) return 0;
+        for (std::size_t k = 0; k < 3; ++k) {
+          // ∇λ_k = n × (p_{k+2} - p_{k+1}) / |n|²
+          const Vec3& a = p[(k + 1) % 3];
+          const Vec3& b = p[(k + 2) % 3];
+          const Vec3 e{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+          const Vec3 g{(nrm[1] * e[2] - nrm[2] * e[1]) / n2, (nrm[2] * e[0] - nrm[0] * e[2]) / n2, (nrm[0] * e[1] - nrm[1] * e[0]) / n2};
+          const Rgb& bk = m_vertices[static_cast<std::size_t>(m.vertex[c[k]])].b;
+          for (std::size_t ch = 0; ch < 3; ++ch)
+            for (std::size_t i = 0; i < 3; ++i) m.node_slope[n][ch][i] += bk[ch] * g[i];
+        }
+        return std::sqrt(n2) / 2;
+      }
+      double area = 0;
+      for (NodeId kid : m.h.children(n)) {
+        const double a = self(self, kid);
+        area += a;
+        for (std::size_t i = 0; i < 3; ++i) m.node_centre[n][i] += a * m.node_centre[kid][i];
+        for (std::size_t ch = 0; ch < 3; ++ch)
+          for (std::size_t i = 0; i < 3; ++i) m.node_slope[n][ch][i] += a * m.node_slope[kid][ch][i];
+      }
+      if (area > 0) {
+        for (std::size_t i = 0; i < 3; ++i) m.node_centre[n][i] /= area;
+        for (std::size_t ch = 0; ch < 3; ++ch)
+          for (std::size_t i = 0; i < 3; ++i) m.node_slope[n][ch][i] /= area;
+      }
+      return area;
+    };
+    visit(visit, m.h.root());
   }
 
   // --- Refinement (paper sec. 5, 6.3) -------------------------------------------------------
