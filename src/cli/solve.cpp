@@ -1,4 +1,4 @@
-// penumbra solve SCENE [--out DIR] [--method hsa91|vdhr] ...: solve, then write DIR/solution.ply,
+// penumbra solve SCENE [--out DIR] [--method vdhr|hsa91] ...: solve, then write DIR/solution.ply,
 // DIR/solution.glb, DIR/report.json, DIR/render.png, DIR/render.pfm and DIR/render_mesh.png
 // (DESIGN.md sec. 5, 6).
 #include "commands.hpp"
@@ -19,7 +19,7 @@ namespace penumbra::cli {
 namespace {
 
 struct SolveOptions {
-  std::string scene, out = "penumbra-out", method = "hsa91", precision = "double", predicates = "exact", ff = "exact",
+  std::string scene, out = "penumbra-out", method = "vdhr", precision = "double", predicates = "exact", ff = "exact",
                      camera, size = "512x512";
   double eps = 0.02, min_area = 1e-4, tolerance = 1e-3;
   int max_iterations = 30, threads = 2, rays = 16;
@@ -48,7 +48,7 @@ void check_hsa91(const SolveOptions& o) {
 }
 
 void check_vdhr(const SolveOptions& o, bool rays_given) {
-  if (rays_given) bad_option("--rays", "shadow rays per link are hsa91's; vdhr computes exact views (use --ff rays:N to compare)");
+  if (rays_given) bad_option("--rays", "shadow rays per link are hsa91's (--method hsa91); vdhr, the default, computes exact views");
   if (o.precision != "double") bad_option("--precision", "vdhr evaluates form factors in double only so far");
   if (o.predicates != "exact") bad_option("--predicates", "vdhr runs on exact predicates only so far");
   if (o.ff != "exact") bad_option("--ff", "vdhr computes exact form factors only so far ('exact')");
@@ -164,7 +164,7 @@ void register_solve(CLI::App& app, Outcome& outcome) {
   auto* opts = &options;
   cmd->add_option("SCENE", opts->scene, "Scene file: OBJ (with MTL) or MGF")->required();
   cmd->add_option("--out", opts->out, "Output folder")->capture_default_str();
-  cmd->add_option("--method", opts->method, "vdhr (the paper's algorithm) or hsa91 (the baseline)")
+  cmd->add_option("--method", opts->method, "vdhr (the paper's algorithm, the default) or hsa91 (the baseline)")
       ->check(CLI::IsMember({"vdhr", "hsa91"}))
       ->capture_default_str();
   cmd->add_option("--eps", opts->eps, "Refinement threshold: relative BF error (hsa91), perceptual (vdhr)")->capture_default_str();

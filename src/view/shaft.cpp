@@ -14,9 +14,11 @@ namespace penumbra {
 
 namespace {
 
-/// A candidate separating axis of a hull and a blocker, with the hull's projection onto it.
+/// A candidate separating axis of a hull and a blocker, with the hull's projection onto it. Only
+/// its enclosure is formed up front; the exact vector, only where the filter cannot decide.
 struct Axis {
-  Vector_3 exact;
+  enum class Kind { hull_triple, blocker_normal, edge_pair } kind = Kind::hull_triple;
+  std::size_t i = 0, j = 0, k = 0; ///< hull points i, j (and k), or blocker edge k
   IntervalVector_3 approx;
   Interval hull_lo, hull_hi; ///< enclosures of min and max of the hull's points along the axis
   bool usable = true;        ///< false: the axis is certainly zero (parallel generators)
@@ -78,7 +80,7 @@ public:
     for (std::size_t i = 0; i < h.size(); ++i)
       for (std::size_t j = i + 1; j < h.size(); ++j)
         for (std::size_t k = j + 1; k < h.size(); ++k)
-          m_axes.push_back(axis(cross(h[j] - h[i], h[k] - h[i]), cross(m_approx[j] - m_approx[i], m_approx[k] - m_approx[i])));
+          m_axes.push_back(axis({Axis::Kind::hull_triple, i, j, k}, cross(m_approx[j] - m_approx[i], m_approx[k] - m_approx[i])));
   }
 
   /// Whether the closed convex polygon `blocker` meets the hull's interior: no separating axis
@@ -95,8 +97,10 @@ public:
       if (f == 0) undecided.push_back(x);
       return f > 0;
     };
-    Vector_3 nb = newell_normal(blocker);
-    if (decide(axis(nb, to_interval(nb)))) return false;
+    // The blocker's normal (newell_normal's sum, in intervals)
+    IntervalVector_3 nb{Interval::point(0), Interval::point(0), Interval::point(0)};
+    for (std::size_t i = 1; i + 1 < bq.size(); ++i) nb = nb + cross(bq[i] - bq[0], bq[i + 1] - bq[0]);
+    if (decide(axis({Axis::Kind::blocker_normal}, nb))) return false;
     for (const Axis& x : m_axes)
       if (decide(x)) return false;
     const std::vector<Point_3>& h = m_points;
@@ -104,24 +108,32 @@ public:
       for (std::size_t j = i + 1; j < h.size(); ++j)
         for (std::size_t k = 0; k < blocker.size(); ++k) {
           std::size_t k1 = (k + 1) % blocker.size();
-          if (decide(axis(cross(h[j] - h[i], blocker[k1] - blocker[k]),
-                          cross(m_approx[j] - m_approx[i], bq[k1] - bq[k]))))
-            return false;
+          if (decide(axis({Axis::Kind::edge_pair, i, j, k}, cross(m_approx[j] - m_approx[i], bq[k1] - bq[k])))) return false;
         }
     for (const Axis& x : undecided)
-      if (separates(x.exact, h, blocker)) return false;
+      if (separates(exact(x, blocker), h, blocker)) return false;
     return true;
   }
 
 private:
-  Axis axis(const Vector_3& exact, const IntervalVector_3& approx) const {
-    Axis x;
+  /// The exact vector of an axis the filter left undecided.
+  Vector_3 exact(const Axis& x, std::span<const Point_3> blocker) const {
+    const std::vector<Point_3>& h = m_points;
+    switch (x.kind) {
+    case Axis::Kind::hull_triple: return cross(h[x.j] - h[x.i], h[x.k] - h[x.i]);
+    case Axis::Kind::blocker_normal: return newell_normal(blocker);
+    case Axis::Kind::edge_pair: return cross(h[x.j] - h[x.i], blocker[(x.k + 1) % blocker.size()] - blocker[x.k]);
+    }
+    return {0, 0, 0};
+  }
+
+  Axis axis(Axis shape, const IntervalVector_3& approx) const {
+    Axis x = shape;
     x.approx = approx;
     if (approx.x.is_zero() && approx.y.is_zero() && approx.z.is_zero()) {
       x.usable = false;
       return x;
     }
-    x.exact = exact;
     std::tie(x.hull_lo, x.hull_hi) = project_range(approx, m_approx);
     return x;
   }

@@ -1,5 +1,6 @@
 #include "penumbra/view/visible_region.hpp"
 
+#include "penumbra/exact/interval.hpp"
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/internal/polygon_split.hpp"
@@ -153,6 +154,7 @@ struct LessEdge {
 
 struct PreparedPolygon {
   std::vector<Point_3> points;
+  std::vector<IntervalVector_3> approx; ///< the points' enclosures, for the pyramid filter
   std::vector<std::array<int, 3>> triangles;
 };
 
@@ -185,6 +187,7 @@ ExactViewer::ExactViewer(const Scene& scene) : m_impl(std::make_unique<Impl>()) 
     std::optional<std::vector<std::array<int, 3>>> tris = internal::ear_clip(flat);
     if (!tris) throw std::logic_error("ExactViewer: a scene polygon could not be triangulated (not simple)");
     prepared.triangles = std::move(*tris);
+    for (const Point_3& p : prepared.points) prepared.approx.push_back(to_interval(p));
     boxes.push_back(internal::Box3::around(prepared.points));
     m_impl->polygons.push_back(std::move(prepared));
   }
@@ -213,6 +216,7 @@ struct Pyramid {
   HalfSpace source_side; ///< δ(X) >= 0: on p's side of the source plane
   Rational h;            ///< δ(p) > 0
   std::vector<HalfSpace> planes;
+  std::vector<std::pair<IntervalVector_3, Interval>> approx_planes; ///< enclosures of m and m·o per plane
   std::vector<Point_2> s2; ///< the source element's points in the frame
 
   Pyramid(const Vector_3& normal, const std::vector<Point_3>& s3, const Point_3& viewpoint)
@@ -228,6 +232,18 @@ struct Pyramid {
       planes.push_back({m, p});
     }
     planes.push_back(source_side);
+    for (const HalfSpace& hs : planes) {
+      IntervalVector_3 m = to_interval(hs.m);
+      approx_planes.push_back({m, dot(m, to_interval(hs.o))});
+    }
+  }
+  /// Whether every point lies strictly outside one of the planes, certainly (interval filter): then
+  /// clipping would leave nothing. False says nothing.
+  bool certainly_outside(std::span<const IntervalVector_3> pts) const {
+    for (const auto& [m, offset] : approx_planes)
+      if (std::all_of(pts.begin(), pts.end(), [&](const IntervalVector_3& x) { return (dot(m, x) - offset).hi < 0; }))
+        return true;
+    return false;
   }
   /// X' = p + (X - p) h / (h - δ(X)), in the source's 2D frame
   Point_2 project(const Point_3& x) const {
@@ -244,6 +260,7 @@ struct Pyramid {
 /// the source or behind it (it meets open sight lines at most at their ends), or outside.
 bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const PreparedPolygon& prep,
                      std::vector<std::vector<Point_2>>& cutters, std::vector<ProjectedBlocker>& blockers) {
+  if (pyr.certainly_outside(prep.approx)) return false;
   HalfSpace bplane{normal, prep.points[0]};
   if (sgn(bplane.value(pyr.p)) == 0) return false;
   bool any_positive = false, any_negative = false;

@@ -32,7 +32,7 @@ fs::path cornell_solution(const std::string& eps) {
   const fs::path out = work_dir() / ("cornell-eps-" + eps);
   RunResult r =
       run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --out " + shell_quote(out.string()) +
-              " --eps " + eps + " --min-area 0.001 --max-iterations 6 --seed 3 --size 48x36 --quiet");
+              " --method hsa91 --eps " + eps + " --min-area 0.001 --max-iterations 6 --seed 3 --size 48x36 --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
   return done[eps] = out;
@@ -164,7 +164,7 @@ TEST_CASE("compare refuses bad input with exit 2 naming file and line", "[cli][c
   // Two solutions of different scenes: the Cornell box and the furnace box
   const fs::path furnace = d / "furnace";
   REQUIRE(run_cli("solve " + shell_quote(source_path("scenes/furnace_box.obj")) + " --out " +
-                  shell_quote(furnace.string()) + " --eps 0.1 --max-iterations 2 --size 8x8 --quiet")
+                  shell_quote(furnace.string()) + " --method hsa91 --eps 0.1 --max-iterations 2 --size 8x8 --quiet")
               .status == 0);
   RunResult r =
       run_cli("compare " + shell_quote(cornell_solution("0.02").string()) + " " + shell_quote(furnace.string()));

@@ -13,9 +13,9 @@
 using namespace penumbra::test;
 namespace fs = std::filesystem;
 
-TEST_CASE("solve writes solution.ply, report.json, render.png on the Cornell box", "[cli][solve][cornell]") {
+TEST_CASE("solve --method hsa91 writes solution.ply, report.json, render.png on the Cornell box", "[cli][solve][cornell]") {
   fs::path out = fs::temp_directory_path() / ("penumbra-solve-test-" + std::to_string(::getpid()));
-  RunResult r = run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --out " + shell_quote(out.string()) +
+  RunResult r = run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --method hsa91 --out " + shell_quote(out.string()) +
                         " --min-area 0.003 --size 64x48 --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
@@ -36,6 +36,24 @@ TEST_CASE("solve writes solution.ply, report.json, render.png on the Cornell box
   penumbra::Image8 img = penumbra::read_png(out / "render.png");
   CHECK(img.width == 64);
   CHECK(img.height == 48);
+  fs::remove_all(out);
+}
+
+TEST_CASE("solve without --method runs vdhr, the paper's solver", "[cli][solve][vdhr]") {
+  fs::path out = fs::temp_directory_path() / ("penumbra-solve-default-" + std::to_string(::getpid()));
+  RunResult r = run_cli("solve " + shell_quote(source_path("scenes/furnace_box.obj")) + " --out " + shell_quote(out.string()) +
+                        " --min-area 0.05 --max-iterations 1 --size 16x16 --quiet");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  nlohmann::json j = nlohmann::json::parse(slurp(out / "report.json"));
+  CHECK(j["method"] == "vdhr");
+  CHECK(j["counts"]["views"]["computed"].get<int>() > 0); // exact views at the vertices, not rays
+  CHECK(j["counts"].find("visibility_rays") == j["counts"].end());
+  // hsa91's option is refused without --method hsa91, with a hint
+  RunResult rays = run_cli("solve " + shell_quote(source_path("scenes/furnace_box.obj")) + " --rays 4 --quiet --out " +
+                           shell_quote(out.string()));
+  CHECK(rays.status == 2);
+  CHECK(rays.err.find("--method hsa91") != std::string::npos);
   fs::remove_all(out);
 }
 
@@ -137,7 +155,7 @@ TEST_CASE("a scene's camera comment frames render.png, --camera overrides it, a 
   auto render_png = [&](const fs::path& scene, const std::string& camera, const std::string& name) {
     const fs::path out = dir / name;
     RunResult r = run_cli("solve " + shell_quote(scene.string()) + " --out " + shell_quote(out.string()) +
-                          " --min-area 0.02 --max-iterations 1 --size 32x32 --quiet" +
+                          " --method hsa91 --min-area 0.02 --max-iterations 1 --size 32x32 --quiet" +
                           (camera.empty() ? "" : " --camera " + camera));
     INFO(r.err);
     REQUIRE(r.status == 0);

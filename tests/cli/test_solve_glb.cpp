@@ -26,7 +26,7 @@ fs::path solve_cornell(const std::string& name) {
   fs::path out = fs::temp_directory_path() / ("penumbra-glb-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(out);
   RunResult r = run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --out " +
-                        shell_quote(out.string()) + " --min-area 0.003 --size 16x16 --quiet");
+                        shell_quote(out.string()) + " --method hsa91 --min-area 0.003 --size 16x16 --quiet");
   INFO(r.err);
   REQUIRE(r.status == 0);
   REQUIRE(fs::exists(out / "solution.glb"));

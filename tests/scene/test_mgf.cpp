@@ -149,7 +149,7 @@ TEST_CASE("the MGF box room solves to the report of its OBJ twin", "[scene][mgf]
     fs::path dir = fs::temp_directory_path() / ("penumbra-mgf-" + std::to_string(::getpid())) / out;
     fs::remove_all(dir);
     test::RunResult run = test::run_cli("solve " + test::shell_quote((mgf_dir / scene).string()) + " --out " +
-                                        test::shell_quote(dir.string()) + " --size 16x16 --eps 0.1 --max-iterations 4 --quiet");
+                                        test::shell_quote(dir.string()) + " --method hsa91 --size 16x16 --eps 0.1 --max-iterations 4 --quiet");
     INFO(run.err);
     REQUIRE(run.status == 0);
     nlohmann::json j = nlohmann::json::parse(test::slurp(dir / "report.json"));
