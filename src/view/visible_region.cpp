@@ -87,10 +87,13 @@ struct PlaneFrame {
 std::vector<Point_3> clip(const std::vector<Point_3>& poly, const HalfSpace& h) {
   std::vector<Point_3> out;
   std::size_t n = poly.size();
+  std::vector<Rational> f; // each vertex's value once
+  f.reserve(n);
+  for (const Point_3& a : poly) f.push_back(h.value(a));
   for (std::size_t i = 0; i < n; ++i) {
     const Point_3& a = poly[i];
     const Point_3& b = poly[(i + 1) % n];
-    Rational fa = h.value(a), fb = h.value(b);
+    const Rational &fa = f[i], &fb = f[(i + 1) % n];
     if (sgn(fa) >= 0) out.push_back(a);
     if ((sgn(fa) > 0 && sgn(fb) < 0) || (sgn(fa) < 0 && sgn(fb) > 0)) {
       Rational t = fa / (fa - fb);
@@ -237,6 +240,11 @@ struct Pyramid {
       approx_planes.push_back({m, dot(m, to_interval(hs.o))});
     }
   }
+  /// Whether every point lies strictly inside plane k, certainly (interval filter).
+  bool certainly_inside(std::size_t k, std::span<const IntervalVector_3> pts) const {
+    const auto& [m, offset] = approx_planes[k];
+    return std::all_of(pts.begin(), pts.end(), [&](const IntervalVector_3& x) { return (dot(m, x) - offset).lo > 0; });
+  }
   /// Whether every point lies strictly outside one of the planes, certainly (interval filter): then
   /// clipping would leave nothing. False says nothing.
   bool certainly_outside(std::span<const IntervalVector_3> pts) const {
@@ -274,9 +282,15 @@ bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const Pr
   for (const std::array<int, 3>& t : prep.triangles) {
     std::vector<Point_3> piece{prep.points[static_cast<std::size_t>(t[0])], prep.points[static_cast<std::size_t>(t[1])],
                                prep.points[static_cast<std::size_t>(t[2])]};
-    for (const HalfSpace& hs : pyr.planes) {
-      piece = clip(piece, hs);
+    std::vector<IntervalVector_3> approx{prep.approx[static_cast<std::size_t>(t[0])], prep.approx[static_cast<std::size_t>(t[1])],
+                                         prep.approx[static_cast<std::size_t>(t[2])]};
+    for (std::size_t k = 0; k < pyr.planes.size(); ++k) {
+      // A piece certainly strictly inside the plane is what clipping would return: skip it
+      if (pyr.certainly_inside(k, approx)) continue;
+      piece = clip(piece, pyr.planes[k]);
       if (piece.size() < 3) break;
+      approx.clear();
+      for (const Point_3& x : piece) approx.push_back(to_interval(x));
     }
     if (piece.size() < 3) continue;
     std::vector<Point_2> flat;
@@ -381,6 +395,15 @@ RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::ve
   return rv;
 }
 
+/// Whether the convex polygon c (either orientation) holds every point of s in its closed region.
+bool covers(const std::vector<Point_2>& c, const std::vector<Point_2>& s) {
+  const Sign turn = sgn(signed_area_2x(c)) > 0 ? Sign::negative : Sign::positive; // the outer side
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (const Point_2& q : s)
+      if (orientation(c[i], c[(i + 1) % c.size()], q) == turn) return false;
+  return true;
+}
+
 /// Subtract the cutters' union from the source (2D, in the source's frame) and tag every vertex
 /// of what is left; the region's loops.
 void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std::vector<Point_2>& s2,
@@ -392,6 +415,8 @@ void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std:
     region.unoccluded = true;
     loops2.push_back(s2);
     if (sgn(signed_area_2x(s2)) < 0) std::reverse(loops2.back().begin(), loops2.back().end());
+  } else if (std::any_of(cutters.begin(), cutters.end(), [&](const std::vector<Point_2>& c) { return covers(c, s2); })) {
+    // One (convex) cutter hides the whole source: nothing is left, no Boolean operation needed
   } else {
     for (PolygonWithHoles_2& piece : difference(s2, cutters)) {
       loops2.push_back(std::move(piece.outer));
