@@ -9,9 +9,11 @@
 #include "penumbra/radiosity/vdhr.hpp"
 #include "penumbra/scene/load.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 namespace penumbra::cli {
@@ -47,11 +49,23 @@ void check_hsa91(const SolveOptions& o) {
   if (o.rays < 1 || o.rays > 1000000) bad_option("--rays", "must lie in 1..1000000");
 }
 
+/// N of --ff rays:N, if the text is that with N in 1..10^6.
+std::optional<int> ff_rays(const std::string& ff) {
+  if (ff.rfind("rays:", 0) != 0) return std::nullopt;
+  const std::string digits = ff.substr(5);
+  if (digits.empty() || digits.size() > 7 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  const int n = std::stoi(digits);
+  if (n < 1 || n > 1000000) return std::nullopt;
+  return n;
+}
+
 void check_vdhr(const SolveOptions& o, bool rays_given) {
   if (rays_given) bad_option("--rays", "shadow rays per link are hsa91's (--method hsa91); vdhr, the default, computes exact views");
   if (o.precision != "double") bad_option("--precision", "vdhr evaluates form factors in double only so far");
   if (o.predicates != "exact") bad_option("--predicates", "vdhr runs on exact predicates only so far");
-  if (o.ff != "exact") bad_option("--ff", "vdhr computes exact form factors only so far ('exact')");
+  if (o.ff != "exact" && !ff_rays(o.ff))
+    bad_option("--ff", "'" + o.ff + "' is not 'exact' or rays:N with N in 1..1000000");
 }
 
 /// Solve with hsa91; fill the report's counts and effects.
@@ -91,6 +105,8 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   vo.tolerance = o.tolerance;
   vo.max_iterations = o.max_iterations;
   vo.threads = o.threads;
+  vo.ff_rays = ff_rays(o.ff).value_or(0);
+  vo.seed = o.seed;
   VdhrResult result = solve_vdhr(scene, vo, progress);
   const VdhrStats& s = result.stats;
   for (const auto& [phase, seconds] : s.timings) report.add_timing(phase, seconds);
@@ -112,6 +128,10 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("pairs.maybe_occluded", s.pairs_maybe_occluded);
   report.add_count("pairs.black_receiver", s.pairs_black_receiver);
   report.add_count("contact_segments", s.contact_segments);
+  if (vo.ff_rays > 0) {
+    report.add_count("views.by_rays", s.views_by_rays);
+    report.add_count("visibility_rays", s.rays);
+  }
   report.degeneracies = s.degeneracies;
   report.effects = result.effects;
   report.effects.push_back({"convergence", s.converged, static_cast<std::uint64_t>(s.iterations), s.stop_reason});
@@ -134,6 +154,9 @@ int run_solve(const SolveOptions& o, bool rays_given) {
                     {"threads", std::to_string(o.threads)},      {"size", o.size}};
   if (o.method == "hsa91") {
     report.options.push_back({"rays_per_link", std::to_string(o.rays)});
+    report.options.push_back({"seed", std::to_string(o.seed)});
+  } else if (o.ff != "exact") {
+    report.options.push_back({"ff", o.ff});
     report.options.push_back({"seed", std::to_string(o.seed)});
   }
   if (o.two_sided) report.options.push_back({"two_sided", "true"});
@@ -181,7 +204,7 @@ void register_solve(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--camera", opts->camera, "EX,EY,EZ,TX,TY,TZ,UX,UY,UZ,FOVY (default: the scene file's `# camera:` comment, else one that frames the scene)");
   cmd->add_option("--size", opts->size, "WxH of render.png and render.pfm")->capture_default_str();
   cmd->add_option("--threads", opts->threads, "Worker threads")->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "Seed of the visibility rays")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "Seed of the visibility rays (hsa91, vdhr --ff rays:N)")->capture_default_str();
   cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   cmd->add_flag("--two-sided", opts->two_sided, two_sided_help);
   cmd->callback([&outcome, opts] { outcome.code = run_solve(*opts, rays_option->count() > 0); });

@@ -27,13 +27,6 @@ Vec cross(const Vec& a, const Vec& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
-/// A polygon's triangles in double, laid end to end by area for sampling.
-struct SourceTriangles {
-  std::vector<std::array<Vec, 3>> triangles;
-  std::vector<double> cumulative; ///< cumulative[k] = area of triangles 0..k-1; back() = total
-  Vec unit_normal{};
-  double area = 0; ///< the polygon's area (Polygon::area, from the exact value)
-};
 
 /// The occlusion filter's view of one query: which polygons' triangles to ignore. Embree hands the
 /// filter the context pointer, so the query data rides behind the RTCIntersectContext.
@@ -58,6 +51,14 @@ void occlusion_filter(const RTCFilterFunctionNArguments* args) {
 double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 } // namespace
+
+/// A polygon's (or element's) triangles in double, laid end to end by area for sampling.
+struct RayCaster::SourceTriangles {
+  std::vector<std::array<Vec, 3>> triangles;
+  std::vector<double> cumulative; ///< cumulative[k] = area of triangles 0..k-1; back() = total
+  Vec unit_normal{};
+  double area = 0; ///< the polygon's area (Polygon::area, from the exact value)
+};
 
 struct RayCaster::Impl {
   explicit Impl(const Scene& scene) : embree(scene, occlusion_filter) {}
@@ -105,13 +106,37 @@ bool RayCaster::occluded(const std::array<double, 3>& a, const std::array<double
 
 RayEstimate RayCaster::estimate(int source, const Point_3& p, const Vector_3& n, int n_rays, std::uint64_t seed,
                                 Visibility visibility, int receiver) const {
-  const Impl& m = *m_impl;
   if (source < 0 || source >= polygon_count()) throw std::invalid_argument("RayCaster: source index out of range");
+  return sample(m_impl->sources[static_cast<std::size_t>(source)], source, p, n, n_rays, seed, visibility, receiver);
+}
+
+RayEstimate RayCaster::estimate(const Element& source, const Point_3& p, const Vector_3& n, int n_rays,
+                                std::uint64_t seed, Visibility visibility, int receiver) const {
+  if (source.polygon < 0 || source.polygon >= polygon_count())
+    throw std::invalid_argument("RayCaster: source index out of range");
+  if (source.points.size() < 3) throw std::invalid_argument("RayCaster: a source element needs 3 points");
+  // The (convex) element fanned from its first point, laid end to end by area
+  SourceTriangles s;
+  s.cumulative.push_back(0);
+  std::vector<Vec> pts;
+  for (const Point_3& q : source.points) pts.push_back(to_vec(q));
+  for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+    std::array<Vec, 3> tri{pts[0], pts[k], pts[k + 1]};
+    Vec c = cross(sub(tri[1], tri[0]), sub(tri[2], tri[0]));
+    s.triangles.push_back(tri);
+    s.cumulative.push_back(s.cumulative.back() + 0.5 * std::sqrt(dot(c, c)));
+  }
+  s.unit_normal = m_impl->sources[static_cast<std::size_t>(source.polygon)].unit_normal;
+  s.area = s.cumulative.back();
+  return sample(s, source.polygon, p, n, n_rays, seed, visibility, receiver);
+}
+
+RayEstimate RayCaster::sample(const SourceTriangles& s, int source, const Point_3& p, const Vector_3& n, int n_rays,
+                              std::uint64_t seed, Visibility visibility, int receiver) const {
+  const Impl& m = *m_impl;
   if (receiver >= polygon_count()) throw std::invalid_argument("RayCaster: receiver index out of range");
   if (n.is_zero()) throw std::invalid_argument("RayCaster: zero receiver normal");
   if (n_rays < 1) throw std::invalid_argument("RayCaster: n_rays must be at least 1");
-  const SourceTriangles& s = m.sources[static_cast<std::size_t>(source)];
-
   const Vec pd = to_vec(p);
   Vec nd = to_vec(n);
   const double n_length = std::sqrt(dot(nd, nd));
@@ -177,8 +202,11 @@ RayEstimate RayCaster::estimate(int source, const Point_3& p, const Vector_3& n,
       }
     }
     sum += weight;
+    for (std::size_t i = 0; i < 3; ++i) out.weighted_centre[i] += weight * q[i];
   }
   out.value = s.area / n_rays * sum / 3.141592653589793238462643383279502884;
+  if (sum > 0)
+    for (double& c : out.weighted_centre) c /= sum;
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/kernel_moment.hpp"
 #include "penumbra/formfactor/point_query.hpp"
+#include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/mesh/push_pull.hpp"
 #include "penumbra/scene/contacts.hpp"
@@ -29,6 +30,14 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double mean(const Rgb& c) { return (c[0] + c[1] + c[2]) / 3; }
+
+/// SplitMix64's finaliser: a well-mixed 64-bit stream key from a combination of indices.
+std::uint64_t mix(std::uint64_t z) {
+  z += 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
 
 Vec3 to_vec(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 Vec3 to_vec(const Vector_3& v) { return {to_real(v.x), to_real(v.y), to_real(v.z)}; }
@@ -159,7 +168,9 @@ struct ViewRequest {
 class Solver {
 public:
   Solver(const Scene& scene, const VdhrOptions& o, const VdhrProgress& progress)
-      : m_scene(scene), m_o(o), m_progress(progress), m_viewer(scene), m_shafts(scene) {}
+      : m_scene(scene), m_o(o), m_progress(progress), m_viewer(scene), m_shafts(scene) {
+    if (o.ff_rays > 0) m_rays = std::make_unique<RayCaster>(scene);
+  }
 
   VdhrResult run();
 
@@ -421,11 +432,29 @@ private:
     return out;
   }
 
-  ViewValue compute_view(const ViewRequest& q, DegeneracyCounts& tags, std::uint64_t& region_vertices, bool& unoccluded) const {
+  ViewValue compute_view(const ViewRequest& q, DegeneracyCounts& tags, std::uint64_t& region_vertices, bool& unoccluded,
+                         bool& by_rays, std::uint64_t& rays) const {
     const Vertex& v = m_vertices[static_cast<std::size_t>(q.vertex)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(q.source)];
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(v.mesh)];
     const Link& link = m_links[static_cast<std::size_t>(q.link)];
+    if (m_rays && !link.blockers.empty()) {
+      // --ff rays:N: the inexact comparison, from this pair's own stream of samples
+      std::uint64_t stream = mix(mix(mix(m_o.seed ^ static_cast<std::uint64_t>(q.vertex)) ^ static_cast<std::uint64_t>(q.source)) ^ q.s);
+      // A boundary vertex lies in its neighbours' planes, where their point form factors vanish:
+      // rays cannot take the one-sided limit, so they start a small step along u (2^-20 of the
+      // scene's size): an offset, acceptable here only because this mode is the inexact comparison
+      Point_3 at = v.p;
+      if (v.boundary) {
+        const Vec3 ud = to_vec(v.u);
+        at = v.p + Rational(0x1.0p-20 * std::sqrt(m_total_area) / length(ud)) * v.u;
+      }
+      RayEstimate e = m_rays->estimate(element(src, q.s), at, rec.normal, m_o.ff_rays, stream, Visibility::occluded, v.mesh);
+      rays += e.rays;
+      by_rays = true;
+      return {e.value, e.value > 0 ? std::optional<Vec3>(Vec3{e.weighted_centre[0], e.weighted_centre[1], e.weighted_centre[2]})
+                                   : std::nullopt};
+    }
     if (!v.boundary) {
       VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
       count_view(view, tags, region_vertices);
@@ -479,12 +508,14 @@ private:
     ff.assign(todo.size(), ViewValue{});
     int threads = std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size())));
     std::vector<DegeneracyCounts> tags(static_cast<std::size_t>(threads));
-    std::vector<std::uint64_t> region_vertices(static_cast<std::size_t>(threads), 0), unoccluded(static_cast<std::size_t>(threads), 0);
+    const std::size_t nt = static_cast<std::size_t>(threads);
+    std::vector<std::uint64_t> region_vertices(nt, 0), unoccluded(nt, 0), by_rays(nt, 0), rays(nt, 0);
     auto work = [&](std::size_t t) {
-      for (std::size_t i = t; i < todo.size(); i += static_cast<std::size_t>(threads)) {
-        bool clear = false;
-        ff[i] = compute_view(todo[i], tags[t], region_vertices[t], clear);
+      for (std::size_t i = t; i < todo.size(); i += nt) {
+        bool clear = false, estimated = false;
+        ff[i] = compute_view(todo[i], tags[t], region_vertices[t], clear, estimated, rays[t]);
         unoccluded[t] += clear;
+        by_rays[t] += estimated;
       }
     };
     std::vector<std::thread> pool;
@@ -495,6 +526,8 @@ private:
       for (Degeneracy g : DegeneracyCounts::all()) m_stats.degeneracies.add(g, tags[t][g]);
       m_stats.view_vertices += region_vertices[t];
       m_stats.views_unoccluded += unoccluded[t];
+      m_stats.views_by_rays += by_rays[t];
+      m_stats.rays += rays[t];
     }
     m_stats.views += todo.size();
   }
@@ -862,6 +895,7 @@ private:
   VdhrProgress m_progress;
   ExactViewer m_viewer;
   ShaftCuller m_shafts;
+  std::unique_ptr<RayCaster> m_rays; ///< --ff rays:N only
   std::vector<PolygonMesh> m_meshes;
   std::vector<Vertex> m_vertices;
   std::vector<Link> m_links;
@@ -917,7 +951,11 @@ void Solver::effects(VdhrResult& out) const {
   out.effects.push_back({"radiosity jumps where polygons touch", s.contact_segments > 0, s.contact_segments,
                          s.contact_segments > 0 ? "contact segments and flush outlines are constraints of the level-0 meshes"
                                                 : "no polygons touch along a segment or overlap"});
-  out.effects.push_back({"occlusion in views at vertices", true, s.views - s.views_unoccluded,
+  if (m_o.ff_rays > 0)
+    out.effects.push_back({"visibility by shadow rays", true, s.views_by_rays,
+                           std::to_string(m_o.ff_rays) + " rays per (vertex, source element) with a non-empty blocker list (--ff rays), " +
+                               std::to_string(s.rays) + " rays in all: inexact, for comparison"});
+  out.effects.push_back({"occlusion in views at vertices", true, s.views - s.views_unoccluded - s.views_by_rays,
                          "a polygon of the link's complete blocker list hides part of the source element"});
   out.effects.push_back({"occlusion in views at vertices", false, s.views_unoccluded,
                          "nothing hides the source element (empty blocker list, or no listed polygon cuts the view): unoccluded form factor"});

@@ -122,7 +122,9 @@ TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
       {"--precision mpfr:128", "--precision"},
       {"--method vdhr --rays 4", "--rays"},
       {"--method vdhr --precision mpfr:128", "--precision"},
-      {"--method vdhr --ff rays:16", "--ff"},
+      {"--method vdhr --ff rays:0", "--ff"},
+      {"--ff bogus", "--ff"},
+      {"--method hsa91 --ff rays:16", "--ff"},
       {"--method vdhr --predicates inexact", "--predicates"},
       {"--method vdhr --tolerance 0", "--tolerance"},
   };

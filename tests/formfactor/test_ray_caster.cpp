@@ -2,6 +2,7 @@
 // blocker whose visible region is derived by hand, and its error falls at least like 1/sqrt(N).
 // Seeded; the statistical bounds have wide margins (means over 20 seeds).
 #include "penumbra/formfactor/contour.hpp"
+#include "penumbra/formfactor/kernel_moment.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/scene/obj_loader.hpp"
 
@@ -21,22 +22,7 @@ using namespace penumbra::test;
 namespace {
 
 // Light [-1,1]^2 at z = 2 facing down (polygon 0); blocker [-1/4,1/4]^2 at z = 1 (polygon 1).
-const char* const blocker_scene = R"(mtllib std.mtl
-o light
-usemtl light
-v -1 -1 2
-v -1 1 2
-v 1 1 2
-v 1 -1 2
-f 1 2 3 4
-o blocker
-usemtl white
-v -0.25 -0.25 1
-v 0.25 -0.25 1
-v 0.25 0.25 1
-v -0.25 0.25 1
-f 5 6 7 8
-)";
+const std::string blocker_scene = light_over_blocker();
 
 std::vector<Point_3> ceiling_rect(const Rational& x0, const Rational& x1, const Rational& y0, const Rational& y1,
                                   const Rational& z) {
@@ -134,14 +120,7 @@ TEST_CASE("ray estimates are seeded and deterministic", "[formfactor][rays]") {
 TEST_CASE("neither the receiver's polygon nor one coplanar with the source blocks", "[formfactor][rays]") {
   // A ceiling coplanar with the light and overlapping it (as in the Cornell box), a floor the point
   // lies on, and a wall meeting the floor at the point: none of them occludes the light.
-  const Scene s = load_ok(R"(mtllib std.mtl
-usemtl light
-v -1 -1 2
-v -1 1 2
-v 1 1 2
-v 1 -1 2
-f 1 2 3 4
-usemtl white
+  const Scene s = load_ok("mtllib std.mtl\n" + light_square() + R"(usemtl white
 v -3 -3 2
 v -3 3 2
 v 3 3 2
@@ -186,4 +165,43 @@ TEST_CASE("the Cornell floor point under the light: unoccluded value and the tal
   CHECK(blocked > 0.22);
   CHECK(blocked < 0.31);
   CHECK(o.value < 0.85 * u.value);
+}
+
+TEST_CASE("rays on a source element: a quarter of the light, behind the blocker, against the closed form",
+          "[formfactor][rays]") {
+  // The element is the light's quadrant [0,1]^2 at z = 2 (points counter-clockwise about the
+  // light's normal (0, 0, -1)); from the origin the blocker's shadow on it is [0,1/2]^2, so the
+  // visible part is the quadrant minus that square: corner rectangles of the closed form
+  const Scene s = load_ok(blocker_scene);
+  RayCaster rc(s);
+  const Element quadrant{0, ceiling_rect(0, 1, 0, 1, 2)};
+  const Point_3 p{0, 0, 0};
+  const Vector_3 n{0, 0, 1};
+  const double exact = parallel_rectangle(0, 0, 0, 1, 0, 1, 2) - parallel_rectangle(0, 0, 0, 0.5, 0, 0.5, 2);
+  double sum = 0;
+  for (int seed = 0; seed < 20; ++seed) sum += std::abs(rc.estimate(quadrant, p, n, 4096, 50 + seed).value - exact);
+  CHECK(sum / 20 < 5e-3 * exact);
+  // Unoccluded, the estimate converges to the quadrant's own closed form; the whole light as an
+  // element is the polygon's estimator
+  const double open = parallel_rectangle(0, 0, 0, 1, 0, 1, 2);
+  CHECK(rc.estimate(quadrant, p, n, 16384, 3, Visibility::unoccluded).value == Approx(open).epsilon(5e-3));
+  const Element whole{0, ceiling_rect(-1, 1, -1, 1, 2)};
+  CHECK(rc.estimate(whole, p, n, 16384, 3, Visibility::unoccluded).value ==
+        Approx(parallel_rectangle(0, 0, -1, 1, -1, 1, 2)).epsilon(5e-3));
+  // The weighted mean of the unblocked samples estimates the kernel-weighted centroid of the
+  // visible L-shaped part, which the quadrature of formfactor/kernel_moment.hpp gives too
+  const RayEstimate e = rc.estimate(quadrant, p, n, 16384, 5);
+  auto ring = [](const std::vector<Point_3>& pts) {
+    std::vector<Vec3> out;
+    for (const Point_3& q : pts) out.push_back({to_real(q.x), to_real(q.y), to_real(q.z)});
+    return out;
+  };
+  std::vector<std::vector<Vec3>> loops{ring(ceiling_rect(0, 1, 0, 1, 2)), ring(reversed(ceiling_rect(0, Rational(1, 2), 0, Rational(1, 2), 2)))};
+  std::optional<Vec3> c = kernel_centroid(loops, Vec3{0, 0, -1}, Vec3{0, 0, 0}, Vec3{0, 0, 1});
+  REQUIRE(c);
+  CHECK((*c)[0] == Approx((*c)[1]).epsilon(1e-9)); // the part's diagonal symmetry
+  CHECK(e.weighted_centre[0] == Approx((*c)[0]).epsilon(0.01));
+  CHECK(e.weighted_centre[1] == Approx((*c)[1]).epsilon(0.01));
+  CHECK(e.weighted_centre[2] == Approx(2));
+  CHECK_THROWS_AS(rc.estimate(Element{0, {Point_3{0, 0, 2}, Point_3{1, 0, 2}}}, p, n, 16, 1), std::invalid_argument);
 }

@@ -12,8 +12,11 @@
 
 #include "support/build_kind.hpp"
 #include "support/furnace.hpp"
+#include "support/scene_text.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 
@@ -214,4 +217,43 @@ TEST_CASE("vdhr: absurd options are refused", "[radiosity][vdhr]") {
   refused([](VdhrOptions& o) { o.max_iterations = -1; });
   refused([](VdhrOptions& o) { o.coarse_passes = 0; });
   refused([](VdhrOptions& o) { o.threads = 0; });
+}
+
+TEST_CASE("vdhr --ff rays:N: shadow rays stand in for the exact views, close to them, the same on any thread count",
+          "[radiosity][vdhr][rays]") {
+  // A light over a floor with a blocker between, nothing touching: away from contacts, where the
+  // one-sided limits concentrate the kernel where uniform samples do not go, rays estimate well
+  Scene scene = test::load_ok(test::light_over_blocker() +
+                              "o floor\nusemtl white\nv -2 -2 0\nv 2 -2 0\nv 2 2 0\nv -2 2 0\nf -4 -3 -2 -1\n");
+  const int floor = 2;
+  VdhrOptions o = quick();
+  o.max_iterations = 2;
+  VdhrResult exact = solve_vdhr(scene, o);
+  o.ff_rays = 4096;
+  o.threads = 1;
+  VdhrResult one = solve_vdhr(scene, o);
+  o.threads = 2;
+  VdhrResult two = solve_vdhr(scene, o);
+  CHECK(one.stats.views_by_rays > 0);
+  CHECK(one.stats.rays > 0);
+  CHECK(exact.stats.views_by_rays == 0);
+  REQUIRE(one.vertices.size() == two.vertices.size());
+  for (std::size_t i = 0; i < one.vertices.size(); ++i) CHECK(one.vertices[i].radiosity == two.vertices[i].radiosity);
+  // The floor's vertices both solutions have, compared
+  std::map<std::string, double> by_position;
+  for (const VdhrVertex& v : exact.vertices)
+    if (v.polygon == floor) by_position[to_string(v.position)] = v.radiosity[0];
+  int compared = 0, differ = 0;
+  double worst = 0;
+  for (const VdhrVertex& v : one.vertices) {
+    auto it = by_position.find(to_string(v.position));
+    if (v.polygon != floor || it == by_position.end() || !(it->second > 0.05)) continue; // lit points
+    ++compared;
+    differ += it->second != v.radiosity[0];
+    worst = std::max(worst, std::abs(v.radiosity[0] - it->second) / it->second);
+  }
+  INFO("compared " << compared << ", worst relative difference " << worst);
+  CHECK(compared >= 9);
+  CHECK(differ > 0);    // the estimates are not the exact values
+  CHECK(worst < 0.03);  // 4096 stratified rays per element
 }

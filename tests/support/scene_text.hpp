@@ -34,6 +34,15 @@ inline bool has_code(const std::vector<Diagnostic>& ds, const std::string& code)
 }
 
 /// A lit emitter far from everything, so test scenes are valid without touching it.
+/// The light [-1,1]^2 at z = 2 facing down, as OBJ lines using std.mtl (relative indices).
+inline std::string light_square() { return "usemtl light\nv -1 -1 2\nv -1 1 2\nv 1 1 2\nv 1 -1 2\nf -4 -3 -2 -1\n"; }
+
+/// That light (polygon 0) over a white blocker [-1/4,1/4]^2 at z = 1 (polygon 1).
+inline std::string light_over_blocker() {
+  return "mtllib std.mtl\no light\n" + light_square() +
+         "o blocker\nusemtl white\nv -0.25 -0.25 1\nv 0.25 -0.25 1\nv 0.25 0.25 1\nv -0.25 0.25 1\nf -4 -3 -2 -1\n";
+}
+
 inline std::string far_light() {
   return "o far_light\nusemtl light\nv 1000 1000 1000\nv 1001 1000 1000\nv 1001 1001 1000\nf -3 -2 -1\n";
 }

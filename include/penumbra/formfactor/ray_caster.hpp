@@ -4,6 +4,7 @@
 // Ref: paper sec. 4.2.1, Fig. 10.
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/view/element.hpp"
 
 #include <array>
 #include <cstdint>
@@ -23,6 +24,9 @@ struct RayEstimate {
   int samples = 0; ///< samples drawn on the source (= the number of rays asked for)
   int rays = 0;    ///< shadow rays cast (samples facing both ways; 0 when unoccluded)
   int blocked = 0; ///< shadow rays found occluded
+  /// The unblocked samples' mean, weighted by cos θ_p cos θ_s / r²: the kernel-weighted centroid
+  /// of the visible part (formfactor/kernel_moment.hpp), estimated; zero when value is 0.
+  std::array<double, 3> weighted_centre{0, 0, 0};
 };
 
 /// Shadow-ray form factor estimates from points to the polygons of one scene. Builds one Embree
@@ -59,6 +63,12 @@ public:
   RayEstimate estimate(int source, const Point_3& p, const Vector_3& n, int n_rays, std::uint64_t seed,
                        Visibility visibility = Visibility::occluded, int receiver = -1) const;
 
+  /// The same estimator for a convex source element (a scene polygon or a triangle of its
+  /// hierarchy, given exactly; its points rounded to double, fanned from the first): the solver's
+  /// `--ff rays:N`. Throws std::invalid_argument as above, or for fewer than 3 points.
+  RayEstimate estimate(const Element& source, const Point_3& p, const Vector_3& n, int n_rays, std::uint64_t seed,
+                       Visibility visibility = Visibility::occluded, int receiver = -1) const;
+
   /// Whether the segment from a to b is blocked by a polygon other than `ignore_a` and `ignore_b`
   /// (indices into Scene::polygons, or -1), over t in [2^-20, 1 - 2^-20] as in estimate().
   /// Exact: no (float geometry). Thread-safe.
@@ -68,6 +78,9 @@ public:
 
 private:
   struct Impl;
+  struct SourceTriangles;
+  RayEstimate sample(const SourceTriangles& s, int source, const Point_3& p, const Vector_3& n, int n_rays,
+                     std::uint64_t seed, Visibility visibility, int receiver) const;
   std::unique_ptr<Impl> m_impl;
 };
 

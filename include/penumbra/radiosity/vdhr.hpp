@@ -41,6 +41,11 @@ struct VdhrOptions {
   int max_iterations = 30;  ///< refinement iterations after the coarse lighting (0: coarse lighting only)
   int coarse_passes = 3;    ///< gather/pull passes at the original vertices (paper sec. 4.1)
   int threads = 2;
+  /// 0: exact views. N > 0: a link with a non-empty blocker list gets N shadow rays per (vertex,
+  /// source element) instead of its exact view (`--ff rays:N`, to measure what exactness buys);
+  /// unoccluded links keep their exact contour, as hsa91's shaft culling does.
+  int ff_rays = 0;
+  std::uint64_t seed = 1;   ///< of the rays: each (vertex, source, element) draws from its own stream
   ToneMapOptions tone;      ///< Ward's operator for the perceptual oracle
 };
 
@@ -64,6 +69,7 @@ struct VdhrStats {
   std::uint64_t vertices = 0, leaves = 0;
   std::uint64_t polygon_polygon_links = 0, point_polygon_links = 0;
   std::uint64_t views = 0, views_unoccluded = 0, view_vertices = 0;
+  std::uint64_t views_by_rays = 0, rays = 0; ///< --ff rays:N: the (vertex, element) pairs estimated by rays, and the rays cast
   std::uint64_t receiver_refinements = 0, source_refinements = 0;
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
   std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
