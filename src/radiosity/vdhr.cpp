@@ -210,8 +210,14 @@ private:
       Point_2 a2 = project(a, m.axis, m.flip), b2 = project(b, m.axis, m.flip);
       if (a2 == b2) return;
       Provenance why{ProvenanceKind::event, {static_cast<std::uint32_t>(m_scene.polygons[static_cast<std::size_t>(other)].number)}};
-      m.h.insert_segment(a2, b2, why);
-      ++m_stats.contact_segments;
+      try {
+        m.h.insert_segment(a2, b2, why);
+        ++m_stats.contact_segments;
+      } catch (const std::invalid_argument&) {
+        // The contact's witness segment is not inside this polygon (it runs along a notch of a
+        // non-convex one, or only its ends touch): left out, and counted
+        ++m_stats.contact_segments_skipped;
+      }
     };
     for (const Contact& c : find_contacts(m_scene)) {
       for (auto [receiver, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}}) {
@@ -951,6 +957,9 @@ void Solver::effects(VdhrResult& out) const {
   out.effects.push_back({"radiosity jumps where polygons touch", s.contact_segments > 0, s.contact_segments,
                          s.contact_segments > 0 ? "contact segments and flush outlines are constraints of the level-0 meshes"
                                                 : "no polygons touch along a segment or overlap"});
+  if (s.contact_segments_skipped > 0)
+    out.effects.push_back({"radiosity jumps where polygons touch", false, s.contact_segments_skipped,
+                           "the contact's witness segment does not lie inside the polygon (a non-convex one): no constraint"});
   if (m_o.ff_rays > 0)
     out.effects.push_back({"visibility by shadow rays", true, s.views_by_rays,
                            std::to_string(m_o.ff_rays) + " rays per (vertex, source element) with a non-empty blocker list (--ff rays), " +

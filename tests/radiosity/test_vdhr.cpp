@@ -5,6 +5,7 @@
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/radiosity/vdhr.hpp"
 #include "penumbra/scene/cornell_box.hpp"
+#include "penumbra/scene/furnished_room.hpp"
 #include "penumbra/scene/obj_loader.hpp"
 #include "penumbra/scene/point_location.hpp"
 
@@ -256,4 +257,28 @@ TEST_CASE("vdhr --ff rays:N: shadow rays stand in for the exact views, close to 
   CHECK(compared >= 9);
   CHECK(differ > 0);    // the estimates are not the exact values
   CHECK(worst < 0.03);  // 4096 stratified rays per element
+}
+
+TEST_CASE("vdhr: the furnished room's contacts become mesh constraints, the rest is reported", "[radiosity][vdhr][furnished]") {
+  // Furniture standing on the floor and against the walls: each contact segment inside a polygon
+  // is a constraint; a witness that does not lie inside its polygon is skipped and counted, never
+  // an error
+  if (test::sanitized_build) return; // 7 s optimised; the sanitizers' tenfold would cost CI minutes
+  Scene scene = furnished_room();
+  VdhrOptions o;
+  o.max_iterations = 0;
+  o.coarse_passes = 1;
+  VdhrResult r = solve_vdhr(scene, o);
+  CHECK(r.stats.contact_segments > 50);
+  int events = 0;
+  for (const VdhrVertex& v : r.vertices) {
+    const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
+    CHECK(sgn(dot(poly.normal, v.position - scene.points_of(poly)[0])) == 0);
+    if (v.provenance.kind == ProvenanceKind::event) ++events;
+    for (double b : v.radiosity) CHECK(std::isfinite(b));
+  }
+  CHECK(events > 0);
+  bool reported = false;
+  for (const auto& e : r.effects) reported = reported || (e.name == "radiosity jumps where polygons touch" && e.simulated);
+  CHECK(reported);
 }

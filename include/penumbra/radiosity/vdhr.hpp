@@ -74,6 +74,7 @@ struct VdhrStats {
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
   std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
   std::uint64_t contact_segments = 0;     ///< contact segments and flush outlines made mesh constraints
+  std::uint64_t contact_segments_skipped = 0; ///< contact witnesses not inside the polygon: not inserted
   DegeneracyCounts degeneracies;          ///< tags of the views' vertices
   std::vector<std::pair<std::string, double>> timings;
 };
