@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 
+#include "penumbra/formfactor/contour.hpp"
 #include "penumbra/io/report.hpp"
 #include "penumbra/radiosity/hsa91.hpp"
 #include "penumbra/radiosity/vdhr.hpp"
@@ -62,7 +63,9 @@ std::optional<int> ff_rays(const std::string& ff) {
 
 void check_vdhr(const SolveOptions& o, bool rays_given) {
   if (rays_given) bad_option("--rays", "shadow rays per link are hsa91's (--method hsa91); vdhr, the default, computes exact views");
-  if (o.precision != "double") bad_option("--precision", "vdhr evaluates form factors in double only so far");
+  std::optional<Precision> precision = parse_precision(o.precision);
+  if (!precision) bad_option("--precision", "'" + o.precision + "' is not double or mpfr:BITS (BITS in 16..100000)");
+  if (!precision->is_double() && o.ff != "exact") bad_option("--precision", "the ray estimates of --ff rays:N are in double only");
   if (o.predicates != "exact") bad_option("--predicates", "vdhr runs on exact predicates only so far");
   if (o.ff != "exact" && !ff_rays(o.ff))
     bad_option("--ff", "'" + o.ff + "' is not 'exact' or rays:N with N in 1..1000000");
@@ -106,6 +109,7 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   vo.max_iterations = o.max_iterations;
   vo.threads = o.threads;
   vo.ff_rays = ff_rays(o.ff).value_or(0);
+  vo.mpfr_bits = parse_precision(o.precision).value_or(Precision{}).mpfr_bits;
   vo.seed = o.seed;
   VdhrResult result = solve_vdhr(scene, vo, progress);
   const VdhrStats& s = result.stats;
@@ -128,6 +132,10 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("pairs.maybe_occluded", s.pairs_maybe_occluded);
   report.add_count("pairs.black_receiver", s.pairs_black_receiver);
   report.add_count("contact_segments", s.contact_segments);
+  if (vo.mpfr_bits > 0) {
+    report.add_count("views.mpfr", s.views_mpfr);
+    report.add_count("views.double_only", s.views_double_only);
+  }
   if (vo.ff_rays > 0) {
     report.add_count("views.by_rays", s.views_by_rays);
     report.add_count("visibility_rays", s.rays);
@@ -159,6 +167,7 @@ int run_solve(const SolveOptions& o, bool rays_given) {
     report.options.push_back({"ff", o.ff});
     report.options.push_back({"seed", std::to_string(o.seed)});
   }
+  if (o.precision != "double") report.options.push_back({"precision", o.precision});
   if (o.two_sided) report.options.push_back({"two_sided", "true"});
   auto t0 = std::chrono::steady_clock::now();
   Scene scene = load_scene(o.scene, LoadOptions{o.two_sided});

@@ -1,6 +1,7 @@
 #include "penumbra/radiosity/vdhr.hpp"
 
 #include "penumbra/exact/predicates.hpp"
+#include "penumbra/formfactor/contour_mpfr.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/kernel_moment.hpp"
 #include "penumbra/formfactor/point_query.hpp"
@@ -157,6 +158,13 @@ struct Vertex {
   std::map<std::pair<int, NodeId>, ViewValue> cache; ///< every view computed here, by (source, node)
   std::vector<PointLink> gathered;                ///< the current tiling's elements and form factors
   double ff_sum = 0;
+};
+
+/// What one thread's views met: tags, sizes, and how their form factors were evaluated.
+struct ViewCounters {
+  DegeneracyCounts tags;
+  std::uint64_t region_vertices = 0, unoccluded = 0, by_rays = 0, rays = 0, mpfr = 0, double_only = 0;
+  double mpfr_max_difference = 0;
 };
 
 /// A view to compute: vertex, source element, the link whose blocker list is complete for it.
@@ -438,8 +446,7 @@ private:
     return out;
   }
 
-  ViewValue compute_view(const ViewRequest& q, DegeneracyCounts& tags, std::uint64_t& region_vertices, bool& unoccluded,
-                         bool& by_rays, std::uint64_t& rays) const {
+  ViewValue compute_view(const ViewRequest& q, ViewCounters& counts) const {
     const Vertex& v = m_vertices[static_cast<std::size_t>(q.vertex)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(q.source)];
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(v.mesh)];
@@ -456,27 +463,43 @@ private:
         at = v.p + Rational(0x1.0p-20 * std::sqrt(m_total_area) / length(ud)) * v.u;
       }
       RayEstimate e = m_rays->estimate(element(src, q.s), at, rec.normal, m_o.ff_rays, stream, Visibility::occluded, v.mesh);
-      rays += e.rays;
-      by_rays = true;
+      counts.rays += e.rays;
+      ++counts.by_rays;
       return {e.value, e.value > 0 ? std::optional<Vec3>(Vec3{e.weighted_centre[0], e.weighted_centre[1], e.weighted_centre[2]})
                                    : std::nullopt};
     }
     if (!v.boundary) {
       VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
-      count_view(view, tags, region_vertices);
-      unoccluded = view.unoccluded;
-      return {store_contour(view).form_factor(rec.unit_normal), weighted_centre(view, src, rec)};
+      count_view(view, counts);
+      return {form_factor(view, src, rec, store_contour(view).form_factor(rec.unit_normal), counts),
+              weighted_centre(view, src, rec)};
     }
     // A boundary vertex: the one-sided limit from inside its polygon. The link's list is complete
     // for the points of its receiver node; where v + δu lies beside the node, the whole scene blocks
     LimitRegion limit = heads_into(rec, link.r, v) ? m_viewer.limit_region(element(src, q.s), v.p, v.u, link.blockers)
                                                    : m_viewer.limit_region(element(src, q.s), v.p, v.u);
-    count_view(limit.region, tags, region_vertices);
-    for (Degeneracy g : limit.tags) tags.add(g);
-    unoccluded = limit.region.unoccluded;
+    count_view(limit.region, counts);
+    for (Degeneracy g : limit.tags) counts.tags.add(g);
     const bool in_front = limit.rule == LimitRule::ordinary || limit.rule == LimitRule::touching;
-    return {store_limit_contour(limit.region, src.normal, rec.normal, v.u).form_factor(rec.unit_normal),
-            in_front ? weighted_centre(limit.region, src, rec) : std::nullopt};
+    const double f = store_limit_contour(limit.region, src.normal, rec.normal, v.u).form_factor(rec.unit_normal);
+    if (!in_front) { // the limit directions of a vertex in the source's plane: no MPFR path
+      counts.double_only += m_o.mpfr_bits > 0 && f != 0;
+      return {f, std::nullopt};
+    }
+    return {form_factor(limit.region, src, rec, f, counts), weighted_centre(limit.region, src, rec)};
+  }
+
+  /// The form factor of a view from a viewpoint strictly in front: `in_double` as computed, or with
+  /// --precision mpfr:BITS the contour formula in MPFR, rounded once (exact geometry both ways).
+  double form_factor(const VisibleRegion& view, const PolygonMesh& src, const PolygonMesh& rec, double in_double,
+                     ViewCounters& counts) const {
+    if (m_o.mpfr_bits == 0 || view.loops.empty()) return in_double;
+    std::vector<std::vector<Point_3>> loops = view.point_loops();
+    MpfrContourResult r =
+        contour_form_factor_mpfr(loops.front().front(), src.normal, loops, view.viewpoint, rec.normal, m_o.mpfr_bits);
+    ++counts.mpfr;
+    counts.mpfr_max_difference = std::max(counts.mpfr_max_difference, std::abs(r.value_as_double - in_double));
+    return r.value_as_double;
   }
 
   /// The kernel-weighted centroid of a view's region, from its viewpoint (strictly in front).
@@ -503,40 +526,38 @@ private:
     return true;
   }
 
-  static void count_view(const VisibleRegion& view, DegeneracyCounts& tags, std::uint64_t& region_vertices) {
+  static void count_view(const VisibleRegion& view, ViewCounters& counts) {
     DegeneracyCounts d = view.degeneracies();
-    for (Degeneracy g : DegeneracyCounts::all()) tags.add(g, d[g]);
-    region_vertices += view.vertex_count();
+    for (Degeneracy g : DegeneracyCounts::all()) counts.tags.add(g, d[g]);
+    counts.region_vertices += view.vertex_count();
+    counts.unoccluded += view.unoccluded;
   }
 
   /// Views not computed yet, on all threads; each request writes its own slot.
   void compute_views(const std::vector<ViewRequest>& todo, std::vector<ViewValue>& ff) {
     ff.assign(todo.size(), ViewValue{});
-    int threads = std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size())));
-    std::vector<DegeneracyCounts> tags(static_cast<std::size_t>(threads));
-    const std::size_t nt = static_cast<std::size_t>(threads);
-    std::vector<std::uint64_t> region_vertices(nt, 0), unoccluded(nt, 0), by_rays(nt, 0), rays(nt, 0);
+    const std::size_t threads = static_cast<std::size_t>(std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size()))));
+    std::vector<ViewCounters> counts(threads);
     auto work = [&](std::size_t t) {
-      for (std::size_t i = t; i < todo.size(); i += nt) {
-        bool clear = false, estimated = false;
-        ff[i] = compute_view(todo[i], tags[t], region_vertices[t], clear, estimated, rays[t]);
-        unoccluded[t] += clear;
-        by_rays[t] += estimated;
-      }
+      for (std::size_t i = t; i < todo.size(); i += threads) ff[i] = compute_view(todo[i], counts[t]);
     };
     std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, static_cast<std::size_t>(t));
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
     if (!todo.empty()) work(0);
     for (std::thread& t : pool) t.join();
-    for (std::size_t t = 0; t < tags.size(); ++t) {
-      for (Degeneracy g : DegeneracyCounts::all()) m_stats.degeneracies.add(g, tags[t][g]);
-      m_stats.view_vertices += region_vertices[t];
-      m_stats.views_unoccluded += unoccluded[t];
-      m_stats.views_by_rays += by_rays[t];
-      m_stats.rays += rays[t];
+    for (const ViewCounters& c : counts) {
+      for (Degeneracy g : DegeneracyCounts::all()) m_stats.degeneracies.add(g, c.tags[g]);
+      m_stats.view_vertices += c.region_vertices;
+      m_stats.views_unoccluded += c.unoccluded;
+      m_stats.views_by_rays += c.by_rays;
+      m_stats.rays += c.rays;
+      m_stats.views_mpfr += c.mpfr;
+      m_stats.views_double_only += c.double_only;
+      m_stats.mpfr_max_difference = std::max(m_stats.mpfr_max_difference, c.mpfr_max_difference);
     }
     m_stats.views += todo.size();
   }
+
 
   /// Gather at every vertex from its tiling (views computed once per vertex and element), then
   /// B = E + ρ H. Returns the largest change of a vertex's radiosity relative to the largest
@@ -960,6 +981,14 @@ void Solver::effects(VdhrResult& out) const {
   if (s.contact_segments_skipped > 0)
     out.effects.push_back({"radiosity jumps where polygons touch", false, s.contact_segments_skipped,
                            "the contact's witness segment does not lie inside the polygon (a non-convex one): no constraint"});
+  if (m_o.mpfr_bits > 0) {
+    std::ostringstream why;
+    why << "the contour formula at " << m_o.mpfr_bits << " bits on each exact view, rounded once to double; largest "
+        << "difference from the double evaluation " << s.mpfr_max_difference;
+    out.effects.push_back({"form factors in MPFR", true, s.views_mpfr, why.str()});
+    out.effects.push_back({"form factors in MPFR", false, s.views_double_only,
+                           "one-sided limits at vertices in the source's plane: their limit directions are summed in double"});
+  }
   if (m_o.ff_rays > 0)
     out.effects.push_back({"visibility by shadow rays", true, s.views_by_rays,
                            std::to_string(m_o.ff_rays) + " rays per (vertex, source element) with a non-empty blocker list (--ff rays), " +

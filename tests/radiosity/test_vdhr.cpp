@@ -282,3 +282,21 @@ TEST_CASE("vdhr: the furnished room's contacts become mesh constraints, the rest
   for (const auto& e : r.effects) reported = reported || (e.name == "radiosity jumps where polygons touch" && e.simulated);
   CHECK(reported);
 }
+
+TEST_CASE("vdhr --precision mpfr:BITS: the exact views' form factors in MPFR give the double solution to 1e-12",
+          "[radiosity][vdhr][cornell][mpfr]") {
+  Scene scene = cornell_box();
+  VdhrOptions o;
+  o.max_iterations = test::sanitized_build ? 0 : 1;
+  VdhrResult in_double = solve_vdhr(scene, o);
+  o.mpfr_bits = 128;
+  VdhrResult in_mpfr = solve_vdhr(scene, o);
+  CHECK(in_mpfr.stats.views_mpfr > 0);
+  CHECK(in_double.stats.views_mpfr == 0);
+  CHECK(in_mpfr.stats.mpfr_max_difference < 1e-12); // the double contour is that close on these views
+  REQUIRE(in_mpfr.vertices.size() == in_double.vertices.size());
+  for (std::size_t i = 0; i < in_mpfr.vertices.size(); ++i)
+    for (std::size_t c = 0; c < 3; ++c)
+      CHECK(std::abs(in_mpfr.vertices[i].radiosity[c] - in_double.vertices[i].radiosity[c]) <=
+            1e-12 * std::max(1.0, in_double.vertices[i].radiosity[c]));
+}

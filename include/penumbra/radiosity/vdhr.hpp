@@ -46,6 +46,10 @@ struct VdhrOptions {
   /// unoccluded links keep their exact contour, as hsa91's shaft culling does.
   int ff_rays = 0;
   std::uint64_t seed = 1;   ///< of the rays: each (vertex, source, element) draws from its own stream
+  /// 0: form factors in double. BITS > 0: each exact view's form factor evaluated in MPFR at BITS
+  /// bits (`--precision mpfr:BITS`) and rounded once to double for the gather; the largest
+  /// difference from the double evaluation is reported.
+  unsigned mpfr_bits = 0;
   ToneMapOptions tone;      ///< Ward's operator for the perceptual oracle
 };
 
@@ -70,6 +74,9 @@ struct VdhrStats {
   std::uint64_t polygon_polygon_links = 0, point_polygon_links = 0;
   std::uint64_t views = 0, views_unoccluded = 0, view_vertices = 0;
   std::uint64_t views_by_rays = 0, rays = 0; ///< --ff rays:N: the (vertex, element) pairs estimated by rays, and the rays cast
+  std::uint64_t views_mpfr = 0;        ///< --precision mpfr: views whose form factor MPFR evaluated
+  std::uint64_t views_double_only = 0; ///< --precision mpfr: limit views in the source's plane, double only
+  double mpfr_max_difference = 0;      ///< the largest |F_mpfr - F_double| over those views
   std::uint64_t receiver_refinements = 0, source_refinements = 0;
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
   std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
