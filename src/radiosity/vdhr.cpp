@@ -129,12 +129,22 @@ struct ViewValue {
   std::optional<Vec3> weighted_centre;
 };
 
+/// What the oracle measures of a link's geometry alone (a node's triangle never changes), kept
+/// from its first decision: later iterations only weigh it by the current radiosity.
+struct LinkMeasures {
+  double disk = 0, f_centre = 0;  ///< disk-disk estimate; unoccluded form factor at the receiver's centre
+  std::optional<double> interpolation; ///< the radiometric oracle's form factor error, once asked
+  bool near = false, can_split_r = false;
+  std::vector<int> source_vertices; ///< the source element's corners as vertex records (-1: none)
+};
+
 /// A polygon-polygon link (paper sec. 4.2.3): the receiver node gathers from the source node.
 struct Link {
   int receiver = 0, source = 0; ///< mesh (= scene polygon) indices
   NodeId r = 0, s = 0;
   bool alive = true;
   std::vector<int> blockers; ///< complete blocker list of (receiver node, source node)
+  std::optional<LinkMeasures> measures; ///< filled by the oracle's first look
 };
 
 /// A point-polygon link of one vertex (paper sec. 4.2.1): the form factor of its exact view.
@@ -753,7 +763,7 @@ private:
   /// How far the radiosity of a subdivided source node strays from its mean: its parts' means and
   /// its corners' values (a vertex gathers the mean, so a receiver close to a dark corner of a
   /// bright wall would see it bright). Zero for a leaf: it cannot be refined.
-  Rgb source_spread(const PolygonMesh& src, NodeId s) const {
+  Rgb source_spread(const PolygonMesh& src, NodeId s, const std::vector<int>& corners) const {
     Rgb spread{0, 0, 0};
     const auto& kids = src.h.children(s);
     if (kids.empty()) return spread;
@@ -762,10 +772,28 @@ private:
       for (std::size_t c = 0; c < 3; ++c) spread[c] = std::max(spread[c], std::abs(b[c] - bs[c]));
     };
     for (NodeId k : kids) widen(src.b_of(k));
-    for (const Point_3& p : element(src, s).points)
-      if (std::optional<VertexId> v = src.h.find_vertex(project(p, src.axis, src.flip)))
-        widen(m_vertices[static_cast<std::size_t>(src.vertex[*v])].b);
+    for (int v : corners)
+      if (v >= 0) widen(m_vertices[static_cast<std::size_t>(v)].b);
     return spread;
+  }
+
+  /// A link's geometric measures, computed on the oracle's first look at it.
+  LinkMeasures& measures(Link& l) const {
+    if (l.measures) return *l.measures;
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
+    const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
+    LinkGeometry g = geometry(l);
+    LinkMeasures m;
+    m.disk = g.disk;
+    m.f_centre = g.f_centre;
+    m.near = g.near;
+    m.can_split_r = g.area_r / 4 >= m_min_area && rec.h.level(l.r) < 16;
+    for (const Point_3& p : element(src, l.s).points) {
+      std::optional<VertexId> v = src.h.find_vertex(project(p, src.axis, src.flip));
+      m.source_vertices.push_back(v ? src.vertex[*v] : -1);
+    }
+    l.measures = std::move(m);
+    return *l.measures;
   }
 
   /// The perceptual oracle for one link (paper sec. 6.3): the disk-disk estimate prunes; the
@@ -773,20 +801,21 @@ private:
   /// its linear interpolation; the minimal visibility oracle refines a link that something may
   /// block if its unoccluded transfer is visible; a subdivided source whose radiosity varies
   /// visibly is refined.
-  Split oracle(const Link& l) const {
+  Split oracle(Link& l) const {
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
     if (saturated(rec)) return Split::none;
     Rgb bs = src.b_of(l.s);
-    LinkGeometry g = geometry(l);
+    LinkMeasures& g = measures(l);
     if (!g.near && visible(rec.rho, bs, g.disk) < m_o.eps) return Split::none;
-    bool can_split_r = g.area_r / 4 >= m_min_area && rec.h.level(l.r) < 16;
-    if (can_split_r) {
-      if (visible(rec.rho, bs, interpolation_error(rec, src, g)) > m_o.eps) return Split::receiver;
+    if (g.can_split_r) {
+      if (!g.interpolation) g.interpolation = interpolation_error(rec, src, geometry(l));
+      if (visible(rec.rho, bs, *g.interpolation) > m_o.eps) return Split::receiver;
       // Minimal visibility oracle: something may block, and what it could hide is visible
       if (!l.blockers.empty() && visible(rec.rho, bs, std::max(g.f_centre, g.disk)) > m_o.eps) return Split::receiver;
     }
-    if (visible(rec.rho, source_spread(src, l.s), std::max(g.disk, g.f_centre)) > m_o.eps) return Split::source;
+    if (visible(rec.rho, source_spread(src, l.s, g.source_vertices), std::max(g.disk, g.f_centre)) > m_o.eps)
+      return Split::source;
     return Split::none;
   }
 
