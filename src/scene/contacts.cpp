@@ -7,6 +7,7 @@
 #include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -94,6 +95,17 @@ EdgeMeet meet(const Point_2& a, const Point_2& b, const Point_2& c, const Point_
   return EdgeMeet::none;
 }
 
+/// The common segment of two collinear overlapping edges ab and cd (2D, with their 3D points):
+/// the middle two of the four ends along the line.
+std::vector<Point_3> overlap(const Point_2& a, const Point_2& b, const Point_2& c, const Point_2& d, const Point_3& a3,
+                             const Point_3& b3, const Point_3& c3, const Point_3& d3) {
+  bool use_x = abs(b.x - a.x) >= abs(b.y - a.y);
+  std::array<std::pair<Rational, const Point_3*>, 4> ends{
+      {{use_x ? a.x : a.y, &a3}, {use_x ? b.x : b.y, &b3}, {use_x ? c.x : c.y, &c3}, {use_x ? d.x : d.y, &d3}}};
+  std::sort(ends.begin(), ends.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  return {*ends[1].second, *ends[2].second};
+}
+
 std::optional<Contact> coplanar_contact(const Flat& fa, const Flat& fb, int a, int b) {
   // Project both along a's dominant axis: one plane, so one projection serves both
   std::vector<Point_2> pb;
@@ -118,7 +130,8 @@ std::optional<Contact> coplanar_contact(const Flat& fa, const Flat& fb, int a, i
       EdgeMeet m = meet(fa.poly[i], fa.poly[(i + 1) % na], pb[j], pb[(j + 1) % nb]);
       if (m == EdgeMeet::segment) {
         best = m;
-        c.locus = {fa.pts[i], fa.pts[(i + 1) % na]};
+        c.locus = overlap(fa.poly[i], fa.poly[(i + 1) % na], pb[j], pb[(j + 1) % nb], fa.pts[i], fa.pts[(i + 1) % na],
+                          fb.pts[j], fb.pts[(j + 1) % nb]);
       } else if (m == EdgeMeet::point && best == EdgeMeet::none) {
         best = m;
       }

@@ -242,14 +242,14 @@ struct Pyramid {
   }
   /// Whether every point lies strictly inside plane k, certainly (interval filter).
   bool certainly_inside(std::size_t k, std::span<const IntervalVector_3> pts) const {
-    const auto& [m, offset] = approx_planes[k];
-    return std::all_of(pts.begin(), pts.end(), [&](const IntervalVector_3& x) { return (dot(m, x) - offset).lo > 0; });
+    const std::pair<IntervalVector_3, Interval>& plane = approx_planes[k];
+    return std::all_of(pts.begin(), pts.end(), [&](const IntervalVector_3& x) { return (dot(plane.first, x) - plane.second).lo > 0; });
   }
   /// Whether every point lies strictly outside one of the planes, certainly (interval filter): then
   /// clipping would leave nothing. False says nothing.
   bool certainly_outside(std::span<const IntervalVector_3> pts) const {
-    for (const auto& [m, offset] : approx_planes)
-      if (std::all_of(pts.begin(), pts.end(), [&](const IntervalVector_3& x) { return (dot(m, x) - offset).hi < 0; }))
+    for (const std::pair<IntervalVector_3, Interval>& plane : approx_planes)
+      if (std::all_of(pts.begin(), pts.end(), [&](const IntervalVector_3& x) { return (dot(plane.first, x) - plane.second).hi < 0; }))
         return true;
     return false;
   }

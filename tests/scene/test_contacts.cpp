@@ -8,6 +8,7 @@
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
 
+#include <algorithm>
 #include <map>
 #include <sstream>
 
@@ -98,6 +99,12 @@ TEST_CASE("coplanar quads sharing an edge, a corner, or nothing", "[scene][conta
     std::vector<Contact> cs = find_contacts(s);
     REQUIRE(cs.size() == 1);
     CHECK(cs[0].kind == ContactKind::segment);
+    // The witness is the common part of the two edges, x = 1 for y in [1/2, 1], not a's whole edge
+    REQUIRE(cs[0].locus.size() == 2);
+    std::vector<Point_3> ends = cs[0].locus;
+    std::sort(ends.begin(), ends.end(), [](const Point_3& p, const Point_3& q) { return p.y < q.y; });
+    CHECK(ends[0] == Point_3{1, Rational(1, 2), 0});
+    CHECK(ends[1] == Point_3{1, 1, 0});
   }
   SECTION("corner") {
     Scene s = load_ok(with_light(a + "o b\nusemtl white\nv 1 1 0\nv 2 1 0\nv 2 2 0\nv 1 2 0\nf 5 6 7 8\n"));
