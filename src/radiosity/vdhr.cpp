@@ -550,6 +550,8 @@ private:
     std::vector<ViewCounters> counts(threads);
     auto work = [&](std::size_t t) {
       for (std::size_t i = t; i < todo.size(); i += threads) ff[i] = compute_view(todo[i], counts[t]);
+      // MPFR keeps constants (π, atan's tables) per thread: free them before the thread ends
+      if (m_o.mpfr_bits > 0) mpfr_free_cache();
     };
     std::vector<std::thread> pool;
     for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
