@@ -32,13 +32,8 @@ using Clock = std::chrono::steady_clock;
 
 double mean(const Rgb& c) { return (c[0] + c[1] + c[2]) / 3; }
 
-/// SplitMix64's finaliser: a well-mixed 64-bit stream key from a combination of indices.
-std::uint64_t mix(std::uint64_t z) {
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+/// A well-mixed 64-bit stream key from a combination of indices (point_seed's splitmix64).
+std::uint64_t mix(std::uint64_t z) { return point_seed(z, 0); }
 
 Vec3 to_vec(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
 Vec3 to_vec(const Vector_3& v) { return {to_real(v.x), to_real(v.y), to_real(v.z)}; }

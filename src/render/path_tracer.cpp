@@ -140,13 +140,6 @@ void find_plane_mates(const Scene& scene, std::vector<Surface>& surfaces) {
 
 } // namespace
 
-std::uint64_t point_seed(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed + (index + 1) * 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
 struct PathTracer::Impl {
   explicit Impl(const Scene& scene) : embree(scene, ignore_filter) {}
   internal::EmbreeScene embree;

@@ -14,6 +14,11 @@ namespace penumbra {
 
 struct Scene;
 
+/// The seed of stream `index` under a run's seed: splitmix64 of seed + (index + 1)·γ
+/// (γ = 0x9E3779B97F4A7C15), so each stream's random numbers depend on the seed and its index only
+/// (the path tracer's query points, the solver's ray estimates).
+std::uint64_t point_seed(std::uint64_t seed, std::uint64_t index);
+
 enum class Visibility {
   occluded,   ///< every polygon of the scene blocks light, from both sides (DESIGN.md sec. 6)
   unoccluded, ///< no visibility test: estimates the unoccluded form factor (for validation)

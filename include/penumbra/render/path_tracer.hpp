@@ -22,6 +22,7 @@
 // step is unbiased, so the mean is.
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/scene/scene.hpp"
 
 #include <cstdint>
@@ -44,9 +45,7 @@ struct RadianceQuery {
   int polygon = 0;
 };
 
-/// The seed of query point `index` under the run's seed: splitmix64 of seed + (index + 1)·γ
-/// (γ = 0x9E3779B97F4A7C15), so each point's random numbers depend on the seed and its index only.
-std::uint64_t point_seed(std::uint64_t seed, std::uint64_t index);
+// point_seed (formfactor/ray_caster.hpp) seeds each query point's stream.
 
 /// Path-traced radiance at points of one scene. Builds one Embree scene of every polygon (ear-clipped
 /// as RayCaster does, vertices rounded to float) and the emitter distribution once; queries are
