@@ -23,6 +23,7 @@ add_executable(penumbra_tests
   io/test_reference_points.cpp
   io/test_gltf.cpp
   cli/test_compare.cpp
+  skeleton/test_pairs.cpp
   view/test_visible_region.cpp
   view/test_view_update.cpp
   view/test_limit_region.cpp

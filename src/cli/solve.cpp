@@ -131,6 +131,8 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("pairs.unoccluded", s.pairs_unoccluded);
   report.add_count("pairs.maybe_occluded", s.pairs_maybe_occluded);
   report.add_count("pairs.black_receiver", s.pairs_black_receiver);
+  report.add_count("pairs.hidden", s.pairs_hidden);
+  report.add_count("skeleton.nodes", s.skeleton_nodes);
   report.add_count("contact_segments", s.contact_segments);
   if (vo.mpfr_bits > 0) {
     report.add_count("views.mpfr", s.views_mpfr);

@@ -8,7 +8,9 @@
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/mesh/push_pull.hpp"
+#include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/contacts.hpp"
+#include "penumbra/skeleton/pairs.hpp"
 #include "penumbra/scene/point_location.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/visible_region.hpp"
@@ -210,8 +212,21 @@ private:
       m_meshes.push_back(std::move(m));
       m_total_area += p.area;
     }
+    m_contacts = find_contacts(m_scene);
     insert_contacts();
     for (PolygonMesh& m : m_meshes) add_new_vertices(m);
+  }
+
+  /// The Visibility Skeleton's nodes and the pair query read off them (paper sec. 4.1): which
+  /// polygon pairs no line joins, so that they get no link.
+  void find_visible_pairs() {
+    Adjacency adjacency = Adjacency::build(m_scene);
+    SkeletonScene skeleton(m_scene, adjacency);
+    NodeFinderOptions finder;
+    finder.threads = static_cast<unsigned>(m_o.threads);
+    SkeletonNodes nodes = SkeletonNodes::find(skeleton, finder);
+    m_stats.skeleton_nodes = nodes.nodes().size();
+    m_pairs = VisiblePairs::build(skeleton, nodes, m_contacts);
   }
 
   /// Where two polygons touch, the radiosity of each may jump (paper sec. 7.1: a box on a floor
@@ -232,7 +247,7 @@ private:
         ++m_stats.contact_segments_skipped;
       }
     };
-    for (const Contact& c : find_contacts(m_scene)) {
+    for (const Contact& c : m_contacts) {
       for (auto [receiver, other] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}}) {
         PolygonMesh& m = m_meshes[static_cast<std::size_t>(receiver)];
         if (c.kind == ContactKind::segment && c.locus.size() == 2) {
@@ -379,7 +394,8 @@ private:
   }
 
   /// Initial links (paper sec. 4.1): every level-0 triangle of a receiver to every polygon in
-  /// front of it that is in front of the receiver; no link to a receiver that reflects nothing.
+  /// front of it that is in front of the receiver and that the skeleton's pair query does not
+  /// rule out; no link to a receiver that reflects nothing.
   void initial_links() {
     std::size_t np = m_meshes.size();
     for (std::size_t a = 0; a < np; ++a)
@@ -389,11 +405,13 @@ private:
           m_stats.pairs_facing_away += a < b;
           continue;
         }
-        std::vector<int> pair_list = m_shafts.potential_blockers(static_cast<int>(a), static_cast<int>(b));
-        if (a < b) {
-          ++m_stats.pairs_facing;
-          ++(pair_list.empty() ? m_stats.pairs_unoccluded : m_stats.pairs_maybe_occluded);
+        if (a < b) ++m_stats.pairs_facing;
+        if (!m_pairs.may_see(static_cast<int>(a), static_cast<int>(b))) {
+          m_stats.pairs_hidden += a < b;
+          continue;
         }
+        std::vector<int> pair_list = m_shafts.potential_blockers(static_cast<int>(a), static_cast<int>(b));
+        if (a < b) ++(pair_list.empty() ? m_stats.pairs_unoccluded : m_stats.pairs_maybe_occluded);
         PolygonMesh& r = m_meshes[a];
         if (mean(r.rho) <= 0) {
           ++m_stats.pairs_black_receiver;
@@ -948,6 +966,8 @@ private:
   VdhrProgress m_progress;
   ExactViewer m_viewer;
   ShaftCuller m_shafts;
+  std::vector<Contact> m_contacts;
+  VisiblePairs m_pairs;
   std::unique_ptr<RayCaster> m_rays; ///< --ff rays:N only
   std::vector<PolygonMesh> m_meshes;
   std::vector<Vertex> m_vertices;
@@ -997,6 +1017,8 @@ void Solver::energy(VdhrResult& out) const {
 void Solver::effects(VdhrResult& out) const {
   const VdhrStats& s = m_stats;
   out.effects.push_back({"transfers between polygons facing each other", true, s.pairs_facing, "both fronts see each other"});
+  out.effects.push_back({"transfers between polygons no line joins", false, s.pairs_hidden,
+                         "facing, but no node of the Visibility Skeleton reaches both"});
   out.effects.push_back({"transfers between polygons facing away", false, s.pairs_facing_away,
                          "exact plane test: no point of one is in front of the other"});
   out.effects.push_back({"transfers to polygons that reflect nothing", false, s.pairs_black_receiver,
@@ -1064,6 +1086,9 @@ VdhrResult Solver::run() {
   m_min_area = m_o.min_area * m_total_area;
   for (const PolygonMesh& m : m_meshes) m_reflects = m_reflects || mean(m.rho) > 0;
   pull_all();
+  lap("meshes");
+  find_visible_pairs();
+  lap("skeleton");
   initial_links();
   lap("initial_links");
 

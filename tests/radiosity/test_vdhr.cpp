@@ -204,6 +204,25 @@ TEST_CASE("vdhr: where nothing reflects, one gather of emission and no refinemen
   CHECK(said);
 }
 
+TEST_CASE("vdhr: a pair the skeleton's pair query rules out gets no link, and loses no light", "[radiosity][vdhr]") {
+  // test::floor_under_slab(): the floor and the light face each other, but every segment between
+  // them crosses the slab, so the floor receives nothing, with or without a link.
+  Scene scene = test::load_ok(test::floor_under_slab());
+  VdhrResult r = solve_vdhr(scene, quick());
+  CHECK(r.stats.pairs_hidden == 1);
+  CHECK(r.stats.skeleton_nodes > 0);
+  for (const VdhrVertex& v : r.vertices)
+    if (v.polygon == 0) CHECK(v.radiosity == Rgb{0, 0, 0});
+  std::set<std::pair<int, int>> exchanging;
+  for (const auto& [pair, aff] : r.area_form_factors) exchanging.insert(pair);
+  CHECK_FALSE(exchanging.count({0, 1}));
+  CHECK(exchanging.count({3, 1})); // the slab's top receives from the light
+  bool reported = false;
+  for (const EffectDecision& e : r.effects)
+    if (e.name == "transfers between polygons no line joins") reported = !e.simulated && e.count == 1;
+  CHECK(reported);
+}
+
 TEST_CASE("vdhr: absurd options are refused", "[radiosity][vdhr]") {
   Scene scene = cornell_box();
   auto refused = [&](auto change) {

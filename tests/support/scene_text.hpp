@@ -43,6 +43,18 @@ inline std::string light_over_blocker() {
          "o blocker\nusemtl white\nv -0.25 -0.25 1\nv 0.25 -0.25 1\nv 0.25 0.25 1\nv -0.25 0.25 1\nf -4 -3 -2 -1\n";
 }
 
+/// Floor [0,4]^2 at z = 0 facing up (polygon 0), a light over the same square at z = 3 facing down
+/// (polygon 1), and between them a closed slab [-100,104]^2 x [1,2] (polygons 2-7: bottom, top,
+/// sides): every segment from floor to light has x and y in [0,4], so it crosses the slab.
+inline std::string floor_under_slab() {
+  return "mtllib std.mtl\no floor\nusemtl white\nv 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nf -4 -3 -2 -1\n"
+         "o ceiling\nusemtl light\nv 0 0 3\nv 0 4 3\nv 4 4 3\nv 4 0 3\nf -4 -3 -2 -1\n"
+         "o slab\nusemtl white\n"
+         "v -100 -100 1\nv 104 -100 1\nv 104 104 1\nv -100 104 1\n"
+         "v -100 -100 2\nv 104 -100 2\nv 104 104 2\nv -100 104 2\n"
+         "f -8 -5 -6 -7\nf -4 -3 -2 -1\nf -8 -7 -3 -4\nf -7 -6 -2 -3\nf -6 -5 -1 -2\nf -5 -8 -4 -1\n";
+}
+
 inline std::string far_light() {
   return "o far_light\nusemtl light\nv 1000 1000 1000\nv 1001 1000 1000\nv 1001 1001 1000\nf -3 -2 -1\n";
 }

@@ -79,6 +79,8 @@ struct VdhrStats {
   double mpfr_max_difference = 0;      ///< the largest |F_mpfr - F_double| over those views
   std::uint64_t receiver_refinements = 0, source_refinements = 0;
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
+  std::uint64_t pairs_hidden = 0;   ///< facing pairs the skeleton's pair query rules out (no link)
+  std::uint64_t skeleton_nodes = 0; ///< nodes of the Visibility Skeleton the pair query read
   std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
   std::uint64_t contact_segments = 0;     ///< contact segments and flush outlines made mesh constraints
   std::uint64_t contact_segments_skipped = 0; ///< contact witnesses not inside the polygon: not inserted

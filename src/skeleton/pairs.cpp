@@ -1,0 +1,82 @@
+// The skeleton's pair query (include/penumbra/skeleton/pairs.hpp has the argument).
+#include "penumbra/skeleton/pairs.hpp"
+
+#include "penumbra/skeleton/arcs.hpp"
+
+#include <algorithm>
+
+namespace penumbra {
+
+namespace {
+
+/// Per scene object: whether every edge of its polygons has two of its polygons (a closed shell).
+std::vector<bool> closed_objects(const SkeletonScene& scene) {
+  const Scene& sc = scene.scene();
+  std::vector<bool> closed(sc.objects.size(), true);
+  auto object_of = [&](int f) { return sc.polygons[static_cast<std::size_t>(f)].object; };
+  for (std::size_t f = 0; f < scene.faces().size(); ++f)
+    for (int e : scene.faces()[f].edges) {
+      const std::vector<int>& faces = scene.edges()[static_cast<std::size_t>(e)].faces;
+      int own = object_of(static_cast<int>(f));
+      if (std::count_if(faces.begin(), faces.end(), [&](int g) { return object_of(g) == own; }) < 2)
+        closed[static_cast<std::size_t>(own)] = false;
+    }
+  return closed;
+}
+
+/// Polygons whose front is flush against the back of a polygon of an open object (coplanar,
+/// opposite facing, overlapping with area): the skeleton takes the space behind a polygon for the
+/// inside of its object, so it has no line leaving such a polygon's front there, though nothing
+/// solid is in front of it (degenerate_scenes/duplicate_face). The query keeps all their pairs.
+std::vector<bool> flush_against_open(const SkeletonScene& scene, const std::vector<Contact>& contacts) {
+  std::vector<bool> closed = closed_objects(scene);
+  std::vector<bool> out(scene.faces().size(), false);
+  for (const Contact& c : contacts) {
+    if (c.kind != ContactKind::overlap || !c.coplanar || c.same_facing) continue;
+    for (auto [p, r] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}})
+      if (!closed[static_cast<std::size_t>(scene.scene().polygons[static_cast<std::size_t>(r)].object)])
+        out[static_cast<std::size_t>(p)] = true;
+  }
+  return out;
+}
+
+} // namespace
+
+VisiblePairs VisiblePairs::build(const SkeletonScene& scene, const SkeletonNodes& nodes,
+                                 const std::vector<Contact>& contacts) {
+  std::size_t n = scene.faces().size();
+  std::vector<std::vector<int>> touching(n);
+  for (const Contact& c : contacts) {
+    touching[static_cast<std::size_t>(c.a)].push_back(c.b);
+    touching[static_cast<std::size_t>(c.b)].push_back(c.a);
+  }
+  std::vector<int> plane_of = SkeletonArcs::face_planes(scene);
+  std::vector<bool> seen(n * n, false); // n^2 bits: 2 MB at 4,000 polygons
+  for (const Node& node : nodes.nodes()) {
+    std::vector<int> reached = SkeletonArcs::reached_polygons(scene, plane_of, node);
+    for (int y : {node.lo.polygon, node.hi.polygon})
+      if (y >= 0) reached.insert(reached.end(), touching[static_cast<std::size_t>(y)].begin(),
+                                 touching[static_cast<std::size_t>(y)].end());
+    std::sort(reached.begin(), reached.end());
+    reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
+    for (int p : reached)
+      for (int q : reached) seen[static_cast<std::size_t>(p) * n + static_cast<std::size_t>(q)] = true;
+  }
+  std::vector<bool> everything = flush_against_open(scene, contacts);
+  VisiblePairs out;
+  out.m_partners.resize(n);
+  for (std::size_t p = 0; p < n; ++p)
+    for (std::size_t q = 0; q < n; ++q)
+      if (p != q && (seen[p * n + q] || everything[p] || everything[q])) {
+        out.m_partners[p].push_back(static_cast<int>(q));
+        out.m_pairs += p < q;
+      }
+  return out;
+}
+
+bool VisiblePairs::may_see(int p, int q) const {
+  const std::vector<int>& list = m_partners[static_cast<std::size_t>(p)];
+  return std::binary_search(list.begin(), list.end(), q);
+}
+
+} // namespace penumbra
