@@ -25,6 +25,7 @@ add_executable(penumbra_tests
   cli/test_compare.cpp
   skeleton/test_pairs.cpp
   view/test_visible_region.cpp
+  view/test_double_view.cpp
   view/test_view_update.cpp
   view/test_limit_region.cpp
   cli/test_cli.cpp
@@ -57,7 +58,13 @@ target_compile_definitions(penumbra_tests PRIVATE
   PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PENUMBRA_BINARY="$<TARGET_FILE:penumbra_cli>")
 add_dependencies(penumbra_tests penumbra_cli)
-catch_discover_tests(penumbra_tests)
+if(PENUMBRA_SANITIZE)
+  # Under ASan and UBSan each RapidCheck property runs 25 cases instead of 100 (the optimised build
+  # runs them all), which keeps the test command's sanitizer pass bounded
+  catch_discover_tests(penumbra_tests PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=25")
+else()
+  catch_discover_tests(penumbra_tests)
+endif()
 
 # The Khronos glTF validator (npm package gltf-validator, JavaScript) for the solution.glb test,
 # installed into this build tree once, by version: quiet, and nothing to do when it is there

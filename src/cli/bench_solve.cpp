@@ -1,6 +1,7 @@
 // penumbra bench solve: both solvers on a scene (default: the Cornell box) in one run: vdhr (the
-// paper's, exact views at vertices) and the hsa91 baseline with exact shaft culling and without it
-// (what skipping visibility work where nothing can block saves).
+// paper's, exact views at vertices, and with --predicates inexact: what exactness costs) and the
+// hsa91 baseline with exact shaft culling and without it (what skipping visibility work where
+// nothing can block saves).
 #include "bench.hpp"
 #include "commands.hpp"
 
@@ -54,10 +55,11 @@ Run run_hsa91(const Scene& scene, const BenchOptions& o, bool culling) {
   return run;
 }
 
-Run run_vdhr(const Scene& scene) {
+Run run_vdhr(const Scene& scene, bool inexact) {
   Run run;
-  run.name = "vdhr, exact views at vertices";
+  run.name = inexact ? "vdhr, --predicates inexact" : "vdhr, exact views at vertices";
   VdhrOptions options;
+  options.inexact = inexact;
   auto t0 = std::chrono::steady_clock::now();
   VdhrResult r = solve_vdhr(scene, options);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -81,7 +83,7 @@ Run run_vdhr(const Scene& scene) {
 int bench_solve(const BenchOptions& o) {
   Scene scene = o.scene.empty() ? cornell_box() : load_scene(o.scene);
   // vdhr first: peak memory is the process's, so each run's figure is the peak up to its end
-  std::vector<Run> runs{run_vdhr(scene), run_hsa91(scene, o, true), run_hsa91(scene, o, false)};
+  std::vector<Run> runs{run_vdhr(scene, false), run_vdhr(scene, true), run_hsa91(scene, o, true), run_hsa91(scene, o, false)};
   std::ostringstream csv;
   csv << "run,seconds,iterations,converged,vertices,leaves,polygon_links,point_links,views,rays,pairs_unoccluded,"
          "peak_memory_bytes,emitted_w,absorbed_w,escaped_w\n";
@@ -91,7 +93,7 @@ int bench_solve(const BenchOptions& o) {
         << r.pairs_unoccluded << ',' << r.memory_after << ',' << r.energy.emitted_w << ',' << r.energy.absorbed_w << ','
         << r.energy.escaped_w << '\n';
   write_text_file(o.out + "/bench_solve.csv", csv.str());
-  const Run &vdhr = runs[0], &culled = runs[1], &all_rays = runs[2];
+  const Run &vdhr = runs[0], &inexact = runs[1], &culled = runs[2], &all_rays = runs[3];
   if (o.json) {
     nlohmann::ordered_json j;
     j["scene"] = scene.path;
@@ -102,6 +104,7 @@ int bench_solve(const BenchOptions& o) {
                            {"pairs_unoccluded", r.pairs_unoccluded}, {"peak_memory_bytes", r.memory_after}});
     j["time_ratio_without_to_with_culling"] = all_rays.seconds / culled.seconds;
     j["time_ratio_vdhr_to_hsa91"] = vdhr.seconds / culled.seconds;
+    j["time_ratio_vdhr_exact_to_inexact"] = vdhr.seconds / inexact.seconds;
     std::cout << j.dump(2) << '\n';
     return ok;
   }
@@ -114,7 +117,8 @@ int bench_solve(const BenchOptions& o) {
               << r.vertices << " | " << r.leaves << " | " << r.polygon_links << " | " << r.point_links << " | " << r.views
               << " | " << r.rays << " | " << r.pairs_unoccluded << " of " << r.pairs_facing << " | "
               << r.memory_after / (1024 * 1024) << " |\n";
-  std::cout << "\ntime vdhr / hsa91: " << vdhr.seconds / culled.seconds << "; hsa91 without culling / with: "
+  std::cout << "\ntime vdhr / hsa91: " << vdhr.seconds / culled.seconds << "; vdhr exact / inexact: "
+            << vdhr.seconds / inexact.seconds << "; hsa91 without culling / with: "
             << all_rays.seconds / culled.seconds << "; rays saved: " << all_rays.rays - culled.rays << "\nwrote " << o.out
             << "/bench_solve.csv\n";
   return ok;

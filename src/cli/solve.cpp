@@ -66,7 +66,12 @@ void check_vdhr(const SolveOptions& o, bool rays_given) {
   std::optional<Precision> precision = parse_precision(o.precision);
   if (!precision) bad_option("--precision", "'" + o.precision + "' is not double or mpfr:BITS (BITS in 16..100000)");
   if (!precision->is_double() && o.ff != "exact") bad_option("--precision", "the ray estimates of --ff rays:N are in double only");
-  if (o.predicates != "exact") bad_option("--predicates", "vdhr runs on exact predicates only so far");
+  if (o.predicates != "exact" && o.predicates != "inexact")
+    bad_option("--predicates", "'" + o.predicates + "' is not exact or inexact");
+  if (o.predicates == "inexact" && o.ff != "exact")
+    bad_option("--predicates", "inexact predicates and --ff rays:N both replace the exact views: give one");
+  if (o.predicates == "inexact" && !precision->is_double())
+    bad_option("--precision", "MPFR form factors of views rounded to double would measure nothing: not with --predicates inexact");
   if (o.ff != "exact" && !ff_rays(o.ff))
     bad_option("--ff", "'" + o.ff + "' is not 'exact' or rays:N with N in 1..1000000");
 }
@@ -109,6 +114,7 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   vo.max_iterations = o.max_iterations;
   vo.threads = o.threads;
   vo.ff_rays = ff_rays(o.ff).value_or(0);
+  vo.inexact = o.predicates == "inexact";
   vo.mpfr_bits = parse_precision(o.precision).value_or(Precision{}).mpfr_bits;
   vo.seed = o.seed;
   VdhrResult result = solve_vdhr(scene, vo, progress);
@@ -137,6 +143,10 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   if (vo.mpfr_bits > 0) {
     report.add_count("views.mpfr", s.views_mpfr);
     report.add_count("views.double_only", s.views_double_only);
+  }
+  if (vo.inexact) {
+    report.add_count("views.inexact", s.views_inexact);
+    report.add_count("views.inexact_failed", s.views_inexact_failed);
   }
   if (vo.ff_rays > 0) {
     report.add_count("views.by_rays", s.views_by_rays);
@@ -170,6 +180,7 @@ int run_solve(const SolveOptions& o, bool rays_given) {
     report.options.push_back({"seed", std::to_string(o.seed)});
   }
   if (o.precision != "double") report.options.push_back({"precision", o.precision});
+  if (o.predicates != "exact") report.options.push_back({"predicates", o.predicates});
   if (o.two_sided) report.options.push_back({"two_sided", "true"});
   auto t0 = std::chrono::steady_clock::now();
   Scene scene = load_scene(o.scene, LoadOptions{o.two_sided});

@@ -12,6 +12,7 @@
 #include "penumbra/scene/contacts.hpp"
 #include "penumbra/skeleton/pairs.hpp"
 #include "penumbra/scene/point_location.hpp"
+#include "penumbra/view/double_view.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/visible_region.hpp"
 
@@ -171,6 +172,7 @@ struct Vertex {
 struct ViewCounters {
   DegeneracyCounts tags;
   std::uint64_t region_vertices = 0, unoccluded = 0, by_rays = 0, rays = 0, mpfr = 0, double_only = 0;
+  std::uint64_t inexact = 0, inexact_failed = 0;
   double mpfr_max_difference = 0;
 };
 
@@ -185,6 +187,7 @@ public:
   Solver(const Scene& scene, const VdhrOptions& o, const VdhrProgress& progress)
       : m_scene(scene), m_o(o), m_progress(progress), m_viewer(scene), m_shafts(scene) {
     if (o.ff_rays > 0) m_rays = std::make_unique<RayCaster>(scene);
+    if (o.inexact) m_double = std::make_unique<DoubleViewer>(scene);
   }
 
   VdhrResult run();
@@ -224,6 +227,7 @@ private:
     SkeletonScene skeleton(m_scene, adjacency);
     NodeFinderOptions finder;
     finder.threads = static_cast<unsigned>(m_o.threads);
+    if (m_o.inexact) finder.predicates = Predicates::inexact;
     SkeletonNodes nodes = SkeletonNodes::find(skeleton, finder);
     m_stats.skeleton_nodes = nodes.nodes().size();
     m_pairs = VisiblePairs::build(skeleton, nodes, m_contacts);
@@ -477,19 +481,26 @@ private:
     if (m_rays && !link.blockers.empty()) {
       // --ff rays:N: the inexact comparison, from this pair's own stream of samples
       std::uint64_t stream = mix(mix(mix(m_o.seed ^ static_cast<std::uint64_t>(q.vertex)) ^ static_cast<std::uint64_t>(q.source)) ^ q.s);
-      // A boundary vertex lies in its neighbours' planes, where their point form factors vanish:
-      // rays cannot take the one-sided limit, so they start a small step along u (2^-20 of the
-      // scene's size): an offset, acceptable here only because this mode is the inexact comparison
-      Point_3 at = v.p;
-      if (v.boundary) {
-        const Vec3 ud = to_vec(v.u);
-        at = v.p + Rational(0x1.0p-20 * std::sqrt(m_total_area) / length(ud)) * v.u;
-      }
+      const Point_3 at = inexact_viewpoint(v);
       RayEstimate e = m_rays->estimate(element(src, q.s), at, rec.normal, m_o.ff_rays, stream, Visibility::occluded, v.mesh);
       counts.rays += e.rays;
       ++counts.by_rays;
       return {e.value, e.value > 0 ? std::optional<Vec3>(Vec3{e.weighted_centre[0], e.weighted_centre[1], e.weighted_centre[2]})
                                    : std::nullopt};
+    }
+    if (m_double && !link.blockers.empty()) {
+      // --predicates inexact: the view in double; the exact one below if rounding broke it
+      const bool list_complete = !v.boundary || heads_into(rec, link.r, v);
+      DoubleRegion view = m_double->view(element(src, q.s), inexact_viewpoint(v),
+                                         list_complete ? std::optional<std::span<const int>>(link.blockers) : std::nullopt);
+      ++counts.inexact;
+      if (!view.failed) {
+        ViewValue value = double_view_value(view, src, rec);
+        // As the exact limit does: a vertex in the source's plane gathers the element's mean
+        if (v.boundary && m_viewer.side(q.source, v.p) != ViewpointSide::in_front) value.weighted_centre.reset();
+        return value;
+      }
+      ++counts.inexact_failed;
     }
     if (!v.boundary) {
       VisibleRegion view = m_viewer.visible_region(element(src, q.s), v.p, link.blockers);
@@ -510,6 +521,29 @@ private:
       return {f, std::nullopt};
     }
     return {form_factor(limit.region, src, rec, f, counts), weighted_centre(limit.region, src, rec)};
+  }
+
+  /// Where the inexact modes (rays, double views) look from: v itself, or for a boundary vertex,
+  /// which lies in its neighbours' planes where their point form factors vanish, a small step
+  /// along u, since neither can take the one-sided limit: an offset, acceptable only because these
+  /// modes are the inexact comparison. The step, 2^-15 of the scene's size, balances the step's
+  /// own error (F moves with the viewpoint) against rounding, which grows as the viewpoint nears
+  /// a neighbour's plane (docs/design.md, "--predicates inexact").
+  Point_3 inexact_viewpoint(const Vertex& v) const {
+    if (!v.boundary) return v.p;
+    const Vec3 ud = to_vec(v.u);
+    return v.p + Rational(0x1.0p-15 * std::sqrt(m_total_area) / length(ud)) * v.u;
+  }
+
+  /// A double view's form factor and kernel-weighted centre.
+  static ViewValue double_view_value(const DoubleRegion& view, const PolygonMesh& src, const PolygonMesh& rec) {
+    std::vector<std::vector<Vec3>> r;
+    for (const std::vector<Vec3>& loop : view.loops) {
+      r.emplace_back();
+      for (const Vec3& x : loop) r.back().push_back({x[0] - view.viewpoint[0], x[1] - view.viewpoint[1], x[2] - view.viewpoint[2]});
+    }
+    double f = StoredContour(std::move(r), true).form_factor(rec.unit_normal);
+    return {f, f > 0 ? kernel_centroid(view.loops, src.unit_normal, view.viewpoint, rec.unit_normal) : std::nullopt};
   }
 
   /// The form factor of a view from a viewpoint strictly in front: `in_double` as computed, or with
@@ -575,6 +609,8 @@ private:
       m_stats.view_vertices += c.region_vertices;
       m_stats.views_unoccluded += c.unoccluded;
       m_stats.views_by_rays += c.by_rays;
+      m_stats.views_inexact += c.inexact;
+      m_stats.views_inexact_failed += c.inexact_failed;
       m_stats.rays += c.rays;
       m_stats.views_mpfr += c.mpfr;
       m_stats.views_double_only += c.double_only;
@@ -968,7 +1004,8 @@ private:
   ShaftCuller m_shafts;
   std::vector<Contact> m_contacts;
   VisiblePairs m_pairs;
-  std::unique_ptr<RayCaster> m_rays; ///< --ff rays:N only
+  std::unique_ptr<RayCaster> m_rays;
+  std::unique_ptr<DoubleViewer> m_double; ///< --predicates inexact ///< --ff rays:N only
   std::vector<PolygonMesh> m_meshes;
   std::vector<Vertex> m_vertices;
   std::vector<Link> m_links;
@@ -1041,6 +1078,14 @@ void Solver::effects(VdhrResult& out) const {
     out.effects.push_back({"visibility by shadow rays", true, s.views_by_rays,
                            std::to_string(m_o.ff_rays) + " rays per (vertex, source element) with a non-empty blocker list (--ff rays), " +
                                std::to_string(s.rays) + " rays in all: inexact, for comparison"});
+  if (m_o.inexact) {
+    out.effects.push_back({"views in floating point", true, s.views_inexact - s.views_inexact_failed,
+                           "--predicates inexact: views with blockers clipped, projected and subtracted in double (convex pieces), "
+                           "the skeleton's nodes traced in double: inexact, for comparison"});
+    if (s.views_inexact_failed > 0)
+      out.effects.push_back({"views in floating point", false, s.views_inexact_failed,
+                             "rounding left a clipped blocker point in the viewpoint's plane: the exact view stood in"});
+  }
   out.effects.push_back({"occlusion in views at vertices", true, s.views - s.views_unoccluded - s.views_by_rays,
                          "a polygon of the link's complete blocker list hides part of the source element"});
   out.effects.push_back({"occlusion in views at vertices", false, s.views_unoccluded,

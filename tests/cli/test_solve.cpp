@@ -127,7 +127,10 @@ TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
       {"--method vdhr --ff rays:0", "--ff"},
       {"--ff bogus", "--ff"},
       {"--method hsa91 --ff rays:16", "--ff"},
-      {"--method vdhr --predicates inexact", "--predicates"},
+      {"--method vdhr --predicates sloppy", "--predicates"},
+      {"--predicates inexact --ff rays:16", "--predicates"},
+      {"--predicates inexact --precision mpfr:128", "--precision"},
+      {"--method hsa91 --predicates inexact", "--predicates"},
       {"--method vdhr --tolerance 0", "--tolerance"},
   };
   for (const Case& c : cases) {

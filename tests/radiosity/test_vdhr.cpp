@@ -319,3 +319,35 @@ TEST_CASE("vdhr --precision mpfr:BITS: the exact views' form factors in MPFR giv
       CHECK(std::abs(in_mpfr.vertices[i].radiosity[c] - in_double.vertices[i].radiosity[c]) <=
             1e-12 * std::max(1.0, in_double.vertices[i].radiosity[c]));
 }
+
+TEST_CASE("vdhr --predicates inexact: views in double on the same mesh give the exact solution to the boundary step",
+          "[radiosity][vdhr][cornell][inexact]") {
+  // Coarse lighting only, so both solves gather at the same vertices. Interior vertices see the
+  // same region in double (tests/view/test_double_view.cpp: to 1e-14); boundary vertices look
+  // from 2^-20 of the scene's size inside their polygon instead of taking the limit, which moves
+  // a form factor by about that fraction of the source's subtended size: 1e-4 of the brightest
+  // vertex bounds both.
+  Scene scene = cornell_box();
+  VdhrOptions o;
+  o.max_iterations = 0;
+  VdhrResult exact = solve_vdhr(scene, o);
+  o.inexact = true;
+  VdhrResult inexact = solve_vdhr(scene, o);
+  CHECK(inexact.stats.views_inexact > 0);
+  CHECK(exact.stats.views_inexact == 0);
+  CHECK(inexact.stats.views_inexact_failed <= inexact.stats.views_inexact);
+  REQUIRE(inexact.vertices.size() == exact.vertices.size());
+  double brightest = 0;
+  for (const VdhrVertex& v : exact.vertices) brightest = std::max({brightest, v.radiosity[0], v.radiosity[1], v.radiosity[2]});
+  for (std::size_t i = 0; i < exact.vertices.size(); ++i) {
+    REQUIRE(inexact.vertices[i].position == exact.vertices[i].position);
+    INFO("vertex " << i << " polygon " << exact.vertices[i].polygon << " at " << to_real(exact.vertices[i].position.x) << ", "
+                   << to_real(exact.vertices[i].position.y) << ", " << to_real(exact.vertices[i].position.z) << " provenance "
+                   << static_cast<int>(exact.vertices[i].provenance.kind) << " B " << exact.vertices[i].radiosity[1] << " ff sum " << exact.vertices[i].form_factor_sum << " vs " << inexact.vertices[i].form_factor_sum);
+    for (std::size_t c = 0; c < 3; ++c)
+      CHECK(std::abs(inexact.vertices[i].radiosity[c] - exact.vertices[i].radiosity[c]) <= 1e-4 * brightest);
+  }
+  bool reported = false;
+  for (const EffectDecision& e : inexact.effects) reported = reported || (e.name == "views in floating point" && e.simulated);
+  CHECK(reported);
+}

@@ -50,6 +50,13 @@ struct VdhrOptions {
   /// bits (`--precision mpfr:BITS`) and rounded once to double for the gather; the largest
   /// difference from the double evaluation is reported.
   unsigned mpfr_bits = 0;
+  /// `--predicates inexact`: the floating-point geometry mode, to measure what exactness costs and
+  /// buys (DESIGN.md sec. 3). The skeleton's nodes are traced in double, and a link with a
+  /// non-empty blocker list gets its views from DoubleViewer (clipping, projection and the
+  /// subtraction in double; a boundary vertex steps 2^-15 of the scene's size along u, as with
+  /// rays); a view that rounding breaks (a clipped point in the viewpoint's plane) falls back to
+  /// the exact view and is counted. Meshes, blocker lists and unoccluded views stay exact.
+  bool inexact = false;
   ToneMapOptions tone;      ///< Ward's operator for the perceptual oracle
 };
 
@@ -77,6 +84,8 @@ struct VdhrStats {
   std::uint64_t views_mpfr = 0;        ///< --precision mpfr: views whose form factor MPFR evaluated
   std::uint64_t views_double_only = 0; ///< --precision mpfr: limit views in the source's plane, double only
   double mpfr_max_difference = 0;      ///< the largest |F_mpfr - F_double| over those views
+  std::uint64_t views_inexact = 0;        ///< --predicates inexact: views computed in double
+  std::uint64_t views_inexact_failed = 0; ///< of those, views rounding broke (the exact view stood in)
   std::uint64_t receiver_refinements = 0, source_refinements = 0;
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
   std::uint64_t pairs_hidden = 0;   ///< facing pairs the skeleton's pair query rules out (no link)
