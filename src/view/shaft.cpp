@@ -80,7 +80,7 @@ public:
     for (std::size_t i = 0; i < h.size(); ++i)
       for (std::size_t j = i + 1; j < h.size(); ++j)
         for (std::size_t k = j + 1; k < h.size(); ++k)
-          m_axes.push_back(axis({Axis::Kind::hull_triple, i, j, k}, cross(m_approx[j] - m_approx[i], m_approx[k] - m_approx[i])));
+          m_axes.push_back(axis({.kind = Axis::Kind::hull_triple, .i = i, .j = j, .k = k}, cross(m_approx[j] - m_approx[i], m_approx[k] - m_approx[i])));
   }
 
   /// Whether the closed convex polygon `blocker` meets the hull's interior: no separating axis
@@ -100,7 +100,7 @@ public:
     // The blocker's normal (newell_normal's sum, in intervals)
     IntervalVector_3 nb{Interval::point(0), Interval::point(0), Interval::point(0)};
     for (std::size_t i = 1; i + 1 < bq.size(); ++i) nb = nb + cross(bq[i] - bq[0], bq[i + 1] - bq[0]);
-    if (decide(axis({Axis::Kind::blocker_normal}, nb))) return false;
+    if (decide(axis({.kind = Axis::Kind::blocker_normal}, nb))) return false;
     for (const Axis& x : m_axes)
       if (decide(x)) return false;
     const std::vector<Point_3>& h = m_points;
@@ -108,7 +108,7 @@ public:
       for (std::size_t j = i + 1; j < h.size(); ++j)
         for (std::size_t k = 0; k < blocker.size(); ++k) {
           std::size_t k1 = (k + 1) % blocker.size();
-          if (decide(axis({Axis::Kind::edge_pair, i, j, k}, cross(m_approx[j] - m_approx[i], bq[k1] - bq[k])))) return false;
+          if (decide(axis({.kind = Axis::Kind::edge_pair, .i = i, .j = j, .k = k}, cross(m_approx[j] - m_approx[i], bq[k1] - bq[k])))) return false;
         }
     for (const Axis& x : undecided)
       if (separates(exact(x, blocker), h, blocker)) return false;

@@ -19,8 +19,6 @@ using namespace penumbra;
 
 namespace {
 
-Vec3 to_vec(const Vector_3& v) { return {to_real(v.x), to_real(v.y), to_real(v.z)}; }
-
 /// F of a double region from its viewpoint with receiver normal n.
 double double_ff(const DoubleRegion& r, const Vec3& n) {
   std::vector<std::vector<Vec3>> loops;
