@@ -27,7 +27,7 @@ struct SolveOptions {
   double eps = 0.02, min_area = 1e-4, tolerance = 1e-3;
   int max_iterations = 30, threads = 2, rays = 16;
   std::uint64_t seed = 1;
-  bool quiet = false, two_sided = false;
+  bool quiet = false, two_sided = false, no_maxima = false;
 };
 
 [[noreturn]] void bad_option(const std::string& option, const std::string& message) {
@@ -46,6 +46,7 @@ void check_common(const SolveOptions& o) {
 void check_hsa91(const SolveOptions& o) {
   if (o.precision != "double") bad_option("--precision", "hsa91 evaluates in double only");
   if (o.predicates != "exact") bad_option("--predicates", "inexact predicates apply to the skeleton and vdhr, not to hsa91");
+  if (o.no_maxima) bad_option("--no-maxima", "light maxima are vdhr's (paper sec. 6.2.1); hsa91 inserts none");
   if (o.ff != "exact") bad_option("--ff", "hsa91 uses the contour formula with ray-cast visibility; only 'exact' is accepted");
   if (o.rays < 1 || o.rays > 1000000) bad_option("--rays", "must lie in 1..1000000");
 }
@@ -115,6 +116,7 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   vo.threads = o.threads;
   vo.ff_rays = ff_rays(o.ff).value_or(0);
   vo.inexact = o.predicates == "inexact";
+  vo.maxima = !o.no_maxima;
   vo.mpfr_bits = parse_precision(o.precision).value_or(Precision{}).mpfr_bits;
   vo.seed = o.seed;
   VdhrResult result = solve_vdhr(scene, vo, progress);
@@ -138,6 +140,7 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("pairs.maybe_occluded", s.pairs_maybe_occluded);
   report.add_count("pairs.black_receiver", s.pairs_black_receiver);
   report.add_count("pairs.hidden", s.pairs_hidden);
+  report.add_count("maxima", s.maxima);
   report.add_count("skeleton.nodes", s.skeleton_nodes);
   report.add_count("contact_segments", s.contact_segments);
   if (vo.mpfr_bits > 0) {
@@ -180,6 +183,7 @@ int run_solve(const SolveOptions& o, bool rays_given) {
     report.options.push_back({"seed", std::to_string(o.seed)});
   }
   if (o.precision != "double") report.options.push_back({"precision", o.precision});
+  if (o.no_maxima) report.options.push_back({"maxima", "false"});
   if (o.predicates != "exact") report.options.push_back({"predicates", o.predicates});
   if (o.two_sided) report.options.push_back({"two_sided", "true"});
   auto t0 = std::chrono::steady_clock::now();
@@ -228,6 +232,8 @@ void register_solve(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--threads", opts->threads, "Worker threads")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the visibility rays (hsa91, vdhr --ff rays:N)")->capture_default_str();
   cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
+  cmd->add_flag("--no-maxima", opts->no_maxima,
+                "vdhr: do not insert the light maxima before the first refinement (to show what they buy)");
   cmd->add_flag("--two-sided", opts->two_sided, two_sided_help);
   cmd->callback([&outcome, opts] { outcome.code = run_solve(*opts, rays_option->count() > 0); });
 }

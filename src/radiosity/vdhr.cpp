@@ -783,18 +783,26 @@ private:
     g.source = real_points(src, l.s);
     g.area_r = rec.area(l.r);
     g.area_s = l.s == src.h.root() ? m_scene.polygons[static_cast<std::size_t>(src.index)].area : src.area(l.s);
-    // Disk-disk estimate [HSA91] between the centres
-    Vec3 sc{0, 0, 0};
-    for (const Vec3& p : g.source)
-      for (std::size_t i = 0; i < 3; ++i) sc[i] += p[i] / static_cast<double>(g.source.size());
-    Vec3 d{sc[0] - g.centre[0], sc[1] - g.centre[1], sc[2] - g.centre[2]};
-    double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], r = std::sqrt(r2);
-    double cos_r = std::max(0.0, (d[0] * rec.unit_normal[0] + d[1] * rec.unit_normal[1] + d[2] * rec.unit_normal[2]) / r);
-    double cos_s = std::max(0.0, -(d[0] * src.unit_normal[0] + d[1] * src.unit_normal[1] + d[2] * src.unit_normal[2]) / r);
-    g.disk = g.area_s * cos_r * cos_s / (std::numbers::pi * r2 + g.area_s);
+    double r2 = 0;
+    g.disk = disk_estimate(g.centre, rec.unit_normal, g.source, src.unit_normal, g.area_s, r2);
     g.near = r2 < 4 * (g.area_r + g.area_s);
     g.f_centre = unoccluded(rec, g.centre, src, g.source);
     return g;
+  }
+
+  /// Disk-disk estimate [HSA91] of the form factor from a receiver point (normal n_r) to a source
+  /// of area a_s, between the point and the source's vertex centroid; r2 gets their squared distance.
+  static double disk_estimate(const Vec3& x, const Vec3& n_r, std::span<const Vec3> source, const Vec3& n_s, double a_s,
+                              double& r2) {
+    Vec3 sc{0, 0, 0};
+    for (const Vec3& p : source)
+      for (std::size_t i = 0; i < 3; ++i) sc[i] += p[i] / static_cast<double>(source.size());
+    Vec3 d{sc[0] - x[0], sc[1] - x[1], sc[2] - x[2]};
+    r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    double r = std::sqrt(r2);
+    double cos_r = std::max(0.0, (d[0] * n_r[0] + d[1] * n_r[1] + d[2] * n_r[2]) / r);
+    double cos_s = std::max(0.0, -(d[0] * n_s[0] + d[1] * n_s[1] + d[2] * n_s[2]) / r);
+    return a_s * cos_r * cos_s / (std::numbers::pi * r2 + a_s);
   }
 
   /// The radiometric oracle: the largest difference between the unoccluded form factor at the
@@ -916,6 +924,130 @@ private:
     rehome_dead_links();
     pull_all(); // the new nodes' radiosity, from their vertices' interpolated values
     return decisions.size();
+  }
+
+  // --- Light maxima (paper sec. 6.2.1) -----------------------------------------------------
+
+  /// Before the first refinement, on every receiver that reflects, for each polygon it exchanges
+  /// with whose transfer the disk-disk estimate says is visible (emitters, and surfaces the coarse
+  /// lighting lit: the maxima of indirect light too), the maximum of that source's unoccluded
+  /// radiosity over the receiver, by gradient ascent in the receiver's plane; inserted where its
+  /// contribution is visible, strictly inside the receiver and away from its vertices, rounded to
+  /// the double it was found at (an exact dyadic point), with provenance `maximum` naming the
+  /// source. The new vertices gather with the rest in the next gather.
+  void insert_maxima() {
+    m_tone = oracle_tone_map();
+    bool any = false;
+    for (PolygonMesh& r : m_meshes) {
+      if (mean(r.rho) <= 0) continue;
+      std::vector<int> sources;
+      for (NodeId n : r.h.nodes_at_level(0))
+        if (n < r.links_at.size()) // a polygon nothing faces has no link, nor room for one
+          for (int l : r.links_at[n]) sources.push_back(m_links[static_cast<std::size_t>(l)].source);
+      std::sort(sources.begin(), sources.end());
+      sources.erase(std::unique(sources.begin(), sources.end()), sources.end());
+      bool inserted = false;
+      for (int si : sources) {
+        std::optional<Point_2> at = maximum_of(r, m_meshes[static_cast<std::size_t>(si)]);
+        if (!at) continue;
+        r.h.insert_point(*at, Provenance{ProvenanceKind::maximum,
+                                         {static_cast<std::uint32_t>(m_scene.polygons[static_cast<std::size_t>(si)].number)}});
+        ++m_stats.maxima;
+        inserted = true;
+      }
+      if (inserted) {
+        add_new_vertices(r);
+        any = true;
+      }
+    }
+    if (!any) return;
+    rehome_dead_links();
+    pull_all();
+  }
+
+  /// The point of receiver r where source s's unoccluded transfer peaks, if that is visible and
+  /// lies strictly inside r, away from r's vertices (1% of r's size); in r's 2D frame.
+  std::optional<Point_2> maximum_of(const PolygonMesh& r, const PolygonMesh& s) const {
+    const Rgb bs = s.b_of(s.h.root());
+    const Polygon& rp = m_scene.polygons[static_cast<std::size_t>(r.index)];
+    const Polygon& sp = m_scene.polygons[static_cast<std::size_t>(s.index)];
+    std::vector<Vec3> source = real_points(s, s.h.root());
+    std::vector<Point_3> outline3 = m_scene.points_of(rp);
+    Vec3 centroid{0, 0, 0};
+    for (const Point_3& q : outline3)
+      for (std::size_t i = 0; i < 3; ++i) centroid[i] += to_real(i == 0 ? q.x : i == 1 ? q.y : q.z) / static_cast<double>(outline3.size());
+    double r2 = 0;
+    if (visible(r.rho, bs, disk_estimate(centroid, r.unit_normal, source, s.unit_normal, sp.area, r2)) < m_o.eps) return std::nullopt;
+    // The receiver in its 2D frame, in double; lifting a 2D point solves the plane in double
+    std::vector<std::array<double, 2>> outline;
+    for (const Point_3& q : outline3) {
+      Point_2 f = project(q, r.axis, r.flip);
+      outline.push_back({to_real(f.x), to_real(f.y)});
+    }
+    const Vec3 n = to_vec(r.normal);
+    const double offset = to_real(r.offset);
+    auto lift = [&](const std::array<double, 2>& q) {
+      double a = r.flip ? q[1] : q[0], b = r.flip ? q[0] : q[1];
+      switch (r.axis) {
+      case 0: return Vec3{(offset - n[1] * a - n[2] * b) / n[0], a, b};
+      case 1: return Vec3{b, (offset - n[2] * a - n[0] * b) / n[1], a};
+      default: return Vec3{a, b, (offset - n[0] * a - n[1] * b) / n[2]};
+      }
+    };
+    auto inside = [&](const std::array<double, 2>& q) { return winding_inside(outline, q); };
+    auto f = [&](const std::array<double, 2>& q) { return unoccluded(r, lift(q), s, source); };
+    // Start below the source's centroid if that lies in r, else at r's centroid
+    const double size = std::sqrt(rp.area);
+    std::array<double, 2> x{0, 0};
+    for (const auto& q : outline) x = {x[0] + q[0] / static_cast<double>(outline.size()), x[1] + q[1] / static_cast<double>(outline.size())};
+    Vec3 sc{0, 0, 0};
+    for (const Vec3& q : source)
+      for (std::size_t i = 0; i < 3; ++i) sc[i] += q[i] / static_cast<double>(source.size());
+    Point_2 below = project(Point_3{Rational(sc[0]), Rational(sc[1]), Rational(sc[2])}, r.axis, r.flip);
+    if (std::array<double, 2> b{to_real(below.x), to_real(below.y)}; inside(b)) x = b;
+    double fx = f(x), step = 0.1 * size;
+    const double h = 1e-5 * size;
+    for (int k = 0; k < 500 && step > 1e-7 * size; ++k) {
+      std::array<double, 2> g{(f({x[0] + h, x[1]}) - f({x[0] - h, x[1]})) / (2 * h), (f({x[0], x[1] + h}) - f({x[0], x[1] - h})) / (2 * h)};
+      double len = std::hypot(g[0], g[1]);
+      if (!(len > 0)) break;
+      std::array<double, 2> y{x[0] + step * g[0] / len, x[1] + step * g[1] / len};
+      double fy = inside(y) ? f(y) : -1;
+      if (fy > fx) {
+        x = y;
+        fx = fy;
+        step *= 1.5;
+      } else {
+        step *= 0.5;
+      }
+    }
+    if (visible(r.rho, bs, fx) < m_o.eps) return std::nullopt;
+    // Strictly inside, and not at a place the mesh already samples
+    for (std::size_t k = 0; k < outline.size(); ++k)
+      if (segment_distance(x, outline[k], outline[(k + 1) % outline.size()]) < 0.01 * size) return std::nullopt;
+    for (VertexId v = 0; v < r.h.vertex_count(); ++v) {
+      const Point_2& q = r.h.vertex(v).position;
+      if (std::hypot(to_real(q.x) - x[0], to_real(q.y) - x[1]) < 0.01 * size) return std::nullopt;
+    }
+    return Point_2{Rational(x[0]), Rational(x[1])};
+  }
+
+  /// Whether q lies inside the closed polygon (non-zero winding), in double.
+  static bool winding_inside(const std::vector<std::array<double, 2>>& poly, const std::array<double, 2>& q) {
+    int winding = 0;
+    for (std::size_t k = 0; k < poly.size(); ++k) {
+      const auto &a = poly[k], &b = poly[(k + 1) % poly.size()];
+      double side = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]);
+      if (a[1] <= q[1] && b[1] > q[1] && side > 0) ++winding;
+      if (a[1] > q[1] && b[1] <= q[1] && side < 0) --winding;
+    }
+    return winding != 0;
+  }
+
+  static double segment_distance(const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
+    double dx = b[0] - a[0], dy = b[1] - a[1], len2 = dx * dx + dy * dy;
+    double t = len2 > 0 ? std::clamp(((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / len2, 0.0, 1.0) : 0.0;
+    return std::hypot(q[0] - a[0] - t * dx, q[1] - a[1] - t * dy);
   }
 
   void kill(int l) {
@@ -1078,6 +1210,10 @@ void Solver::effects(VdhrResult& out) const {
     out.effects.push_back({"visibility by shadow rays", true, s.views_by_rays,
                            std::to_string(m_o.ff_rays) + " rays per (vertex, source element) with a non-empty blocker list (--ff rays), " +
                                std::to_string(s.rays) + " rays in all: inexact, for comparison"});
+  out.effects.push_back({"light maxima", m_o.maxima, s.maxima,
+                         m_o.maxima ? "the peaks of each visible source's unoccluded radiosity on its receivers, made vertices before "
+                                      "the first refinement (paper sec. 6.2.1)"
+                                    : "--no-maxima"});
   if (m_o.inexact) {
     out.effects.push_back({"views in floating point", true, s.views_inexact - s.views_inexact_failed,
                            "--predicates inexact: views with blockers clipped, projected and subtracted in double (convex pieces), "
@@ -1143,6 +1279,10 @@ VdhrResult Solver::run() {
   for (int k = 0; k < passes; ++k) change = gather();
   lap("coarse_lighting");
   say("vdhr coarse lighting: " + std::to_string(m_vertices.size()) + " vertices, " + std::to_string(m_stats.views) + " views");
+  if (m_reflects && m_o.maxima && m_o.max_iterations > 0) {
+    insert_maxima();
+    lap("maxima");
+  }
 
   m_stats.stop_reason = m_reflects ? "the iteration limit was reached" : "no surface reflects light: nothing to refine";
   for (int it = 1; m_reflects && it <= m_o.max_iterations; ++it) {

@@ -131,6 +131,7 @@ TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
       {"--predicates inexact --ff rays:16", "--predicates"},
       {"--predicates inexact --precision mpfr:128", "--precision"},
       {"--method hsa91 --predicates inexact", "--predicates"},
+      {"--method hsa91 --no-maxima", "--no-maxima"},
       {"--method vdhr --tolerance 0", "--tolerance"},
   };
   for (const Case& c : cases) {

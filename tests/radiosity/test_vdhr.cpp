@@ -2,6 +2,7 @@
 // the original vertices equals the exact method's form factors times the emitted radiosity; the
 // same solution on any number of threads; every vertex on its polygon with a valid provenance;
 // energy balance and reciprocity; effects skipped where nothing reflects.
+#include "penumbra/formfactor/contour.hpp"
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/radiosity/vdhr.hpp"
 #include "penumbra/scene/cornell_box.hpp"
@@ -128,7 +129,7 @@ TEST_CASE("vdhr: the same solution on one thread and on two", "[radiosity][vdhr]
 TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[radiosity][vdhr][cornell]") {
   Scene scene = cornell_box();
   VdhrResult r = solve_vdhr(scene, quick());
-  int grid = 0, contacts = 0;
+  int grid = 0, contacts = 0, maxima = 0;
   for (const VdhrVertex& v : r.vertices) {
     const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
     std::vector<Point_3> pts = scene.points_of(poly);
@@ -145,6 +146,15 @@ TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[
                                                   static_cast<int>(v.provenance.generators[0]));
       CHECK(held);
       ++contacts;
+    } else if (v.provenance.kind == ProvenanceKind::maximum) {
+      // A light maximum: strictly inside, naming a polygon that this one exchanges light with
+      REQUIRE(v.provenance.generators.size() == 1);
+      bool source = false;
+      for (const Polygon& p : scene.polygons)
+        source = source || (p.number == static_cast<int>(v.provenance.generators[0]) && p.number != poly.number);
+      CHECK(source);
+      CHECK_FALSE(corner);
+      ++maxima;
     } else {
       CHECK(v.provenance.kind == ProvenanceKind::grid);
       CHECK_FALSE(corner);
@@ -154,6 +164,8 @@ TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[
   }
   CHECK(grid > 0);
   CHECK(contacts >= 12);
+  CHECK(maxima == static_cast<int>(r.stats.maxima));
+  CHECK(maxima > 0); // the light's peak on the floor at least
   CHECK(r.mesh.triangles.size() == r.stats.leaves);
 }
 
@@ -350,4 +362,72 @@ TEST_CASE("vdhr --predicates inexact: views in double on the same mesh give the 
   bool reported = false;
   for (const EffectDecision& e : inexact.effects) reported = reported || (e.name == "views in floating point" && e.simulated);
   CHECK(reported);
+}
+
+namespace {
+
+/// The vertices vdhr inserted at light maxima.
+std::vector<VdhrVertex> maxima_of(const VdhrResult& r) {
+  std::vector<VdhrVertex> out;
+  for (const VdhrVertex& v : r.vertices)
+    if (v.provenance.kind == ProvenanceKind::maximum) out.push_back(v);
+  return out;
+}
+
+/// A floor [-4,4]^2 at z = 0 facing up (polygon 0) under a light (polygon 1, number 1) given by
+/// its four vertex lines.
+Scene floor_under(const std::string& light_vertices) {
+  return test::load_ok("mtllib std.mtl\no floor\nusemtl white\nv -4 -4 0\nv 4 -4 0\nv 4 4 0\nv -4 4 0\nf -4 -3 -2 -1\n"
+                       "o light\nusemtl light\n" + light_vertices + "f -4 -3 -2 -1\n");
+}
+
+} // namespace
+
+TEST_CASE("vdhr light maxima: below a square light, at its foot by symmetry; none with --no-maxima",
+          "[radiosity][vdhr][maxima]") {
+  // The light [-1,1]^2 at z = 2 facing down: the floor's unoccluded form factor is symmetric under
+  // x -> -x and y -> -y and peaks at the origin, which no vertex of the floor's mesh samples
+  Scene scene = floor_under("v -1 -1 2\nv -1 1 2\nv 1 1 2\nv 1 -1 2\n");
+  VdhrOptions o = quick();
+  o.max_iterations = 1;
+  VdhrResult r = solve_vdhr(scene, o);
+  std::vector<VdhrVertex> m = maxima_of(r);
+  REQUIRE(m.size() == 1);
+  CHECK(r.stats.maxima == 1);
+  CHECK(m[0].polygon == 0);
+  CHECK(m[0].provenance.generators == std::vector<std::uint32_t>{1}); // the light's number
+  CHECK(std::abs(to_real(m[0].position.x)) < 1e-4);
+  CHECK(std::abs(to_real(m[0].position.y)) < 1e-4);
+  CHECK(m[0].position.z == 0);
+  o.maxima = false;
+  VdhrResult without = solve_vdhr(scene, o);
+  CHECK(maxima_of(without).empty());
+  CHECK(without.stats.maxima == 0);
+}
+
+TEST_CASE("vdhr light maxima: under a tilted light, a local maximum of the exact unoccluded form factor",
+          "[radiosity][vdhr][maxima]") {
+  // The light tilted about the y axis (z from 1.5 to 2.5 across x in [-1, 1]), facing down and
+  // toward +x: no symmetry says where the floor's form factor peaks, so check the inserted point
+  // against its neighbours with the exact contour formula (an independent evaluation)
+  Scene scene = floor_under("v -1 -1 1.5\nv -1 1 1.5\nv 1 1 2.5\nv 1 -1 2.5\n");
+  REQUIRE(scene.polygons[1].normal.z < 0);
+  VdhrOptions o = quick();
+  o.max_iterations = 1;
+  std::vector<VdhrVertex> m = maxima_of(solve_vdhr(scene, o));
+  REQUIRE(m.size() == 1);
+  const Region3 light = whole_polygon(scene, scene.polygons[1]);
+  const Vector_3 up{0, 0, 1};
+  auto f = [&](const Point_3& p) { return contour_form_factor(light, p, up).value; };
+  const Real at = f(m[0].position);
+  for (int dx = -1; dx <= 1; ++dx)
+    for (int dy = -1; dy <= 1; ++dy) {
+      if (dx == 0 && dy == 0) continue;
+      Rational sx(dx, 100), sy(dy, 100);
+      sx.canonicalize();
+      sy.canonicalize();
+      Point_3 q{m[0].position.x + sx, m[0].position.y + sy, 0};
+      INFO(dx << ", " << dy);
+      CHECK(f(q) <= at);
+    }
 }

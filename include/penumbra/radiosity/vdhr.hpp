@@ -57,6 +57,9 @@ struct VdhrOptions {
   /// rays); a view that rounding breaks (a clipped point in the viewpoint's plane) falls back to
   /// the exact view and is counted. Meshes, blocker lists and unoccluded views stay exact.
   bool inexact = false;
+  /// Insert the maxima of the sources' unoccluded radiosity on the receivers before the first
+  /// refinement (paper sec. 6.2.1); `--no-maxima` turns it off, to show what it buys.
+  bool maxima = true;
   ToneMapOptions tone;      ///< Ward's operator for the perceptual oracle
 };
 
@@ -89,6 +92,7 @@ struct VdhrStats {
   std::uint64_t receiver_refinements = 0, source_refinements = 0;
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
   std::uint64_t pairs_hidden = 0;   ///< facing pairs the skeleton's pair query rules out (no link)
+  std::uint64_t maxima = 0;         ///< light maxima inserted as vertices (provenance maximum)
   std::uint64_t skeleton_nodes = 0; ///< nodes of the Visibility Skeleton the pair query read
   std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
   std::uint64_t contact_segments = 0;     ///< contact segments and flush outlines made mesh constraints
