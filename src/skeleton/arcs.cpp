@@ -469,20 +469,35 @@ bool SkeletonArcs::incident(const SkeletonScene& s, const std::vector<int>& plan
   return parameterisable(s, a) && satisfies(contacts_of(s, plane_of, node), a);
 }
 
+SkeletonArcs::ReachedPolygons SkeletonArcs::reached_by_end(const SkeletonScene& s, const std::vector<int>& plane_of,
+                                                          const Node& node) {
+  ReachedPolygons out;
+  auto around = [&](int y, std::vector<int>& into) {
+    if (y < 0) return;
+    into.push_back(y);
+    for (int v : s.faces()[static_cast<std::size_t>(y)].vertices)
+      for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) into.push_back(f);
+  };
+  around(node.lo.polygon, out.lo);
+  around(node.hi.polygon, out.hi);
+  for (int v : node.vertices)
+    for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) out.along.push_back(f);
+  out.along.insert(out.along.end(), node.faces.begin(), node.faces.end());
+  for (int e : contacts_of(s, plane_of, node).edges)
+    for (int f : s.edges()[static_cast<std::size_t>(e)].faces) out.along.push_back(f);
+  for (std::vector<int>* list : {&out.lo, &out.hi, &out.along}) {
+    std::sort(list->begin(), list->end());
+    list->erase(std::unique(list->begin(), list->end()), list->end());
+  }
+  return out;
+}
+
 std::vector<int> SkeletonArcs::reached_polygons(const SkeletonScene& s, const std::vector<int>& plane_of,
                                                 const Node& node) {
-  std::vector<int> near;
-  for (int y : {node.lo.polygon, node.hi.polygon})
-    if (y >= 0) {
-      near.push_back(y);
-      for (int v : s.faces()[static_cast<std::size_t>(y)].vertices)
-        for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) near.push_back(f);
-    }
-  for (int v : node.vertices)
-    for (int f : s.vertices()[static_cast<std::size_t>(v)].faces) near.push_back(f);
-  near.insert(near.end(), node.faces.begin(), node.faces.end());
-  for (int e : contacts_of(s, plane_of, node).edges)
-    for (int f : s.edges()[static_cast<std::size_t>(e)].faces) near.push_back(f);
+  ReachedPolygons r = reached_by_end(s, plane_of, node);
+  std::vector<int> near = r.lo;
+  near.insert(near.end(), r.hi.begin(), r.hi.end());
+  near.insert(near.end(), r.along.begin(), r.along.end());
   std::sort(near.begin(), near.end());
   near.erase(std::unique(near.begin(), near.end()), near.end());
   return near;

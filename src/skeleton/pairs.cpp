@@ -52,15 +52,23 @@ VisiblePairs VisiblePairs::build(const SkeletonScene& scene, const SkeletonNodes
   }
   std::vector<int> plane_of = SkeletonArcs::face_planes(scene);
   std::vector<bool> seen(n * n, false); // n^2 bits: 2 MB at 4,000 polygons
+  auto mark = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    for (int p : a)
+      for (int q : b) {
+        seen[static_cast<std::size_t>(p) * n + static_cast<std::size_t>(q)] = true;
+        seen[static_cast<std::size_t>(q) * n + static_cast<std::size_t>(p)] = true;
+      }
+  };
   for (const Node& node : nodes.nodes()) {
-    std::vector<int> reached = SkeletonArcs::reached_polygons(scene, plane_of, node);
-    for (int y : {node.lo.polygon, node.hi.polygon})
-      if (y >= 0) reached.insert(reached.end(), touching[static_cast<std::size_t>(y)].begin(),
-                                 touching[static_cast<std::size_t>(y)].end());
-    std::sort(reached.begin(), reached.end());
-    reached.erase(std::unique(reached.begin(), reached.end()), reached.end());
-    for (int p : reached)
-      for (int q : reached) seen[static_cast<std::size_t>(p) * n + static_cast<std::size_t>(q)] = true;
+    // P lies at one end of the node's segment and Q at the other, or either is a face along it
+    SkeletonArcs::ReachedPolygons r = SkeletonArcs::reached_by_end(scene, plane_of, node);
+    for (auto [end, y] : {std::pair{&r.lo, node.lo.polygon}, std::pair{&r.hi, node.hi.polygon}}) {
+      if (y >= 0) end->insert(end->end(), touching[static_cast<std::size_t>(y)].begin(), touching[static_cast<std::size_t>(y)].end());
+      end->insert(end->end(), r.along.begin(), r.along.end());
+      std::sort(end->begin(), end->end());
+      end->erase(std::unique(end->begin(), end->end()), end->end());
+    }
+    mark(r.lo, r.hi);
   }
   std::vector<bool> everything = flush_against_open(scene, contacts);
   VisiblePairs out;

@@ -107,6 +107,13 @@ public:
   /// among those of one of its end nodes (the checker's rule).
   static std::vector<int> reached_polygons(const SkeletonScene& scene, const std::vector<int>& plane_of,
                                            const Node& node);
+  /// The same polygons by where the node's line reaches them: around each end of its free
+  /// segment (the extremity and the polygons sharing a vertex with it), and along it (the faces
+  /// of its vertices, planes and the edges it meets). Each list sorted.
+  struct ReachedPolygons {
+    std::vector<int> lo, hi, along;
+  };
+  static ReachedPolygons reached_by_end(const SkeletonScene& scene, const std::vector<int>& plane_of, const Node& node);
   /// Built lazily, for one pair: the arcs between polygons P and Q (-1: null), from the catalogues
   /// of the nodes that reach P or Q only (paper sec. 2.1: the solver asks for the transfers that
   /// matter). The same arcs as build()'s polygon_links(P) under Q, with the same end nodes, in
