@@ -13,6 +13,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <numeric>
+#include <random>
+
 namespace penumbra {
 namespace {
 
@@ -76,6 +80,43 @@ TEST_CASE("pair query: no pair that exact clipping sees through is ruled out", "
   INFO(scenes << " scenes, " << checked << " ordered facing pairs, " << seen << " seen");
   CHECK(scenes >= 30);
   CHECK(seen > 0);
+}
+
+TEST_CASE("pair query: the facing pairs kept do not depend on the order of the faces", "[skeleton][pairs]") {
+  // The solver links the facing pairs the query keeps; a scene's file order must not change them.
+  // (The query's whole superset may: an extremity's tie goes to the smallest index, so the
+  // polygons sharing a vertex with it change with the order; no facing pair does on the corpus.)
+  std::mt19937 rng(3);
+  std::size_t scenes = 0;
+  for (const std::filesystem::path& file : test::corpus_obj_files()) {
+    LoadResult loaded = load_scene_file(file);
+    if (!loaded.scene || loaded.scene->polygons.size() > (test::sanitized_build ? 20u : 70u)) continue;
+    const Scene& scene = *loaded.scene;
+    const int n = static_cast<int>(scene.polygons.size());
+    VisiblePairs original = pairs_of(scene);
+    for (int trial = 0; trial < 2; ++trial) {
+      std::vector<int> order(static_cast<std::size_t>(n));
+      std::iota(order.begin(), order.end(), 0);
+      std::shuffle(order.begin(), order.end(), rng);
+      Scene shuffled = scene; // polygon k of the shuffled scene is polygon order[k], renumbered k
+      for (int k = 0; k < n; ++k) {
+        shuffled.polygons[static_cast<std::size_t>(k)] = scene.polygons[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+        shuffled.polygons[static_cast<std::size_t>(k)].number = k;
+        shuffled.polygons[static_cast<std::size_t>(k)].part = 0;
+      }
+      VisiblePairs moved = pairs_of(shuffled);
+      INFO(file.filename().string() << ", order " << trial);
+      for (int p = 0; p < n; ++p)
+        for (int q = p + 1; q < n; ++q) {
+          const int a = order[static_cast<std::size_t>(p)], b = order[static_cast<std::size_t>(q)];
+          if (!can_exchange(scene, a, b)) continue;
+          INFO("polygons " << a << " and " << b);
+          CHECK(moved.may_see(p, q) == original.may_see(a, b));
+        }
+    }
+    ++scenes;
+  }
+  CHECK(scenes >= 30);
 }
 
 TEST_CASE("pair query: a slab wider than floor and ceiling hides one from the other", "[skeleton][pairs]") {
