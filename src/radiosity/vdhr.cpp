@@ -97,6 +97,16 @@ struct PolygonMesh {
     }
     return p;
   }
+  /// The same in double, for the maxima's search.
+  Vec3 lift(const std::array<double, 2>& q) const {
+    const Vec3 n{to_real(normal.x), to_real(normal.y), to_real(normal.z)};
+    const double d = to_real(offset), a = flip ? q[1] : q[0], b = flip ? q[0] : q[1];
+    switch (axis) {
+    case 0: return {(d - n[1] * a - n[2] * b) / n[0], a, b};
+    case 1: return {b, (d - n[2] * a - n[0] * b) / n[1], a};
+    default: return {a, b, (d - n[0] * a - n[1] * b) / n[2]};
+    }
+  }
   std::array<Point_2, 3> corners_2d(NodeId n) const {
     const auto& c = h.corners(n);
     return {h.vertex(c[0]).position, h.vertex(c[1]).position, h.vertex(c[2]).position};
@@ -978,24 +988,18 @@ private:
       for (std::size_t i = 0; i < 3; ++i) centroid[i] += to_real(i == 0 ? q.x : i == 1 ? q.y : q.z) / static_cast<double>(outline3.size());
     double r2 = 0;
     if (visible(r.rho, bs, disk_estimate(centroid, r.unit_normal, source, s.unit_normal, sp.area, r2)) < m_o.eps) return std::nullopt;
-    // The receiver in its 2D frame, in double; lifting a 2D point solves the plane in double
+    // The receiver in its 2D frame; a step is taken only to a point it holds (exact test of the
+    // step's dyadic point), and the search lifts 2D points in double
+    std::vector<Point_2> exact_outline;
     std::vector<std::array<double, 2>> outline;
     for (const Point_3& q : outline3) {
-      Point_2 f = project(q, r.axis, r.flip);
-      outline.push_back({to_real(f.x), to_real(f.y)});
+      exact_outline.push_back(project(q, r.axis, r.flip));
+      outline.push_back({to_real(exact_outline.back().x), to_real(exact_outline.back().y)});
     }
-    const Vec3 n = to_vec(r.normal);
-    const double offset = to_real(r.offset);
-    auto lift = [&](const std::array<double, 2>& q) {
-      double a = r.flip ? q[1] : q[0], b = r.flip ? q[0] : q[1];
-      switch (r.axis) {
-      case 0: return Vec3{(offset - n[1] * a - n[2] * b) / n[0], a, b};
-      case 1: return Vec3{b, (offset - n[2] * a - n[0] * b) / n[1], a};
-      default: return Vec3{a, b, (offset - n[0] * a - n[1] * b) / n[2]};
-      }
+    auto inside = [&](const std::array<double, 2>& q) {
+      return bounded_side(exact_outline, Point_2{Rational(q[0]), Rational(q[1])}) == BoundedSide::inside;
     };
-    auto inside = [&](const std::array<double, 2>& q) { return winding_inside(outline, q); };
-    auto f = [&](const std::array<double, 2>& q) { return unoccluded(r, lift(q), s, source); };
+    auto f = [&](const std::array<double, 2>& q) { return unoccluded(r, r.lift(q), s, source); };
     // Start below the source's centroid if that lies in r, else at r's centroid
     const double size = std::sqrt(rp.area);
     std::array<double, 2> x{0, 0};
@@ -1030,18 +1034,6 @@ private:
       if (std::hypot(to_real(q.x) - x[0], to_real(q.y) - x[1]) < 0.01 * size) return std::nullopt;
     }
     return Point_2{Rational(x[0]), Rational(x[1])};
-  }
-
-  /// Whether q lies inside the closed polygon (non-zero winding), in double.
-  static bool winding_inside(const std::vector<std::array<double, 2>>& poly, const std::array<double, 2>& q) {
-    int winding = 0;
-    for (std::size_t k = 0; k < poly.size(); ++k) {
-      const auto &a = poly[k], &b = poly[(k + 1) % poly.size()];
-      double side = (b[0] - a[0]) * (q[1] - a[1]) - (b[1] - a[1]) * (q[0] - a[0]);
-      if (a[1] <= q[1] && b[1] > q[1] && side > 0) ++winding;
-      if (a[1] > q[1] && b[1] <= q[1] && side < 0) --winding;
-    }
-    return winding != 0;
   }
 
   static double segment_distance(const std::array<double, 2>& q, const std::array<double, 2>& a, const std::array<double, 2>& b) {
@@ -1136,8 +1128,8 @@ private:
   ShaftCuller m_shafts;
   std::vector<Contact> m_contacts;
   VisiblePairs m_pairs;
-  std::unique_ptr<RayCaster> m_rays;
-  std::unique_ptr<DoubleViewer> m_double; ///< --predicates inexact ///< --ff rays:N only
+  std::unique_ptr<RayCaster> m_rays;       ///< --ff rays:N only
+  std::unique_ptr<DoubleViewer> m_double; ///< --predicates inexact only
   std::vector<PolygonMesh> m_meshes;
   std::vector<Vertex> m_vertices;
   std::vector<Link> m_links;

@@ -9,32 +9,16 @@ namespace penumbra {
 
 namespace {
 
-/// Per scene object: whether every edge of its polygons has two of its polygons (a closed shell).
-std::vector<bool> closed_objects(const SkeletonScene& scene) {
-  const Scene& sc = scene.scene();
-  std::vector<bool> closed(sc.objects.size(), true);
-  auto object_of = [&](int f) { return sc.polygons[static_cast<std::size_t>(f)].object; };
-  for (std::size_t f = 0; f < scene.faces().size(); ++f)
-    for (int e : scene.faces()[f].edges) {
-      const std::vector<int>& faces = scene.edges()[static_cast<std::size_t>(e)].faces;
-      int own = object_of(static_cast<int>(f));
-      if (std::count_if(faces.begin(), faces.end(), [&](int g) { return object_of(g) == own; }) < 2)
-        closed[static_cast<std::size_t>(own)] = false;
-    }
-  return closed;
-}
-
 /// Polygons whose front is flush against the back of a polygon of an open object (coplanar,
 /// opposite facing, overlapping with area): the skeleton takes the space behind a polygon for the
 /// inside of its object, so it has no line leaving such a polygon's front there, though nothing
 /// solid is in front of it (degenerate_scenes/duplicate_face). The query keeps all their pairs.
 std::vector<bool> flush_against_open(const SkeletonScene& scene, const std::vector<Contact>& contacts) {
-  std::vector<bool> closed = closed_objects(scene);
   std::vector<bool> out(scene.faces().size(), false);
   for (const Contact& c : contacts) {
     if (c.kind != ContactKind::overlap || !c.coplanar || c.same_facing) continue;
     for (auto [p, r] : {std::pair{c.a, c.b}, std::pair{c.b, c.a}})
-      if (!closed[static_cast<std::size_t>(scene.scene().polygons[static_cast<std::size_t>(r)].object)])
+      if (!scene.closed_object(scene.scene().polygons[static_cast<std::size_t>(r)].object))
         out[static_cast<std::size_t>(p)] = true;
   }
   return out;

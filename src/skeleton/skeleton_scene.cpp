@@ -133,6 +133,7 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     }
     m_faces.push_back(std::move(face));
   }
+  find_closed();
   find_hollow();
   // Renumber edges in (v0, v1) order so that indices do not depend on adjacency's order
   std::vector<int> renumber(m_edges.size());
@@ -384,8 +385,25 @@ std::vector<int> SkeletonScene::faces_near_line(const std::array<double, 3>& p, 
   return out;
 }
 
+void SkeletonScene::find_closed() {
+  const Scene& scene = *m_scene;
+  std::vector<int> faces(scene.objects.size(), 0);
+  m_closed.assign(scene.objects.size(), true);
+  for (std::size_t f = 0; f < m_faces.size(); ++f) {
+    int object = scene.polygons[f].object;
+    ++faces[static_cast<std::size_t>(object)];
+    for (int e : m_faces[f].edges) {
+      int mine = 0;
+      for (int g : m_edges[static_cast<std::size_t>(e)].faces) mine += scene.polygons[static_cast<std::size_t>(g)].object == object;
+      if (mine != 2) m_closed[static_cast<std::size_t>(object)] = false;
+    }
+  }
+  for (std::size_t o = 0; o < faces.size(); ++o)
+    if (faces[o] < 4) m_closed[o] = false;
+}
+
 void SkeletonScene::find_hollow() {
-  // An object is a hollow shell when it is closed (each of its edges has exactly two of its faces),
+  // An object is a hollow shell when it is closed (closed_object),
   // convex and facing outward (every vertex of it on or behind every face plane), and a vertex of
   // another object lies strictly behind all its face planes (inside it): the scene is built inside
   // a closed box whose backs it sees. The skeleton faces such a shell inward, as a room: normals
@@ -397,19 +415,12 @@ void SkeletonScene::find_hollow() {
   for (const auto& entry : faces_of) {
     int object = entry.first;
     const std::vector<int>& fs = entry.second; // a plain reference: lambdas below capture it (clang 14)
-    bool closed = fs.size() >= 4;
+    if (!closed_object(object)) continue;
     std::set<int> own;
     for (int f : fs) {
       const SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];
       own.insert(face.vertices.begin(), face.vertices.end());
-      for (int e : face.edges) {
-        int mine = 0;
-        for (int g : m_edges[static_cast<std::size_t>(e)].faces)
-          mine += scene.polygons[static_cast<std::size_t>(g)].object == object;
-        closed = closed && mine == 2;
-      }
     }
-    if (!closed) continue;
     auto behind = [&](const Point_3& p, bool strictly) {
       for (int f : fs) {
         const SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];

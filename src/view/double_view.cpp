@@ -215,7 +215,6 @@ DoubleRegion DoubleViewer::view(const Element& source, const Point_3& p, std::op
         // Rounding kept a point in the apex's plane, where the projection has no image
         if (!(pyr.h - pyr.planes.back().value(x) > 0)) {
           out.failed = true;
-          out.failure = "a clipped blocker point in the viewpoint's plane";
           out.loops.clear();
           return out;
         }

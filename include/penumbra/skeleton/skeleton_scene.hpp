@@ -107,12 +107,16 @@ public:
   /// faces() have the polygon's normal negated and its vertices reversed, so a line inside lands
   /// on their walls as on a room's; the Scene's polygons are unchanged (light is still one-sided).
   const std::vector<int>& hollow_objects() const { return m_hollow; }
+  /// Whether scene object `object` is a closed shell: at least 4 faces, and each of its edges has
+  /// exactly two of its faces.
+  bool closed_object(int object) const { return m_closed[static_cast<std::size_t>(object)]; }
 
   /// Invariants: edges sorted and unique, every face side names its edge, fans partition faces.
   bool is_valid(std::ostream* why = nullptr) const;
 
 private:
   struct Bvh;
+  void find_closed();
   void find_hollow();
   const Scene* m_scene = nullptr;
   std::vector<SkeletonVertex> m_vertices;
@@ -120,6 +124,7 @@ private:
   std::vector<SkeletonFace> m_faces;
   std::vector<std::vector<int>> m_in_plane;
   std::vector<int> m_hollow;
+  std::vector<bool> m_closed; ///< per scene object
   std::vector<internal::Double3> m_point_d, m_normal_d, m_origin_d;
   std::vector<IntervalVector_3> m_point_iv, m_normal_iv, m_origin_iv;
   std::unique_ptr<Bvh> m_bvh;

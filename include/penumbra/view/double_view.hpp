@@ -16,7 +16,6 @@
 #include <memory>
 #include <optional>
 #include <span>
-#include <string>
 #include <vector>
 
 namespace penumbra {
@@ -32,9 +31,8 @@ struct DoubleRegion {
   bool unoccluded = false; ///< no blocker removed anything
   int blockers = 0;        ///< polygons whose projection was subtracted
   /// Rounding left a clipped blocker point in the plane through the viewpoint parallel to the
-  /// source, which has no projection (why: `failure`); the loops are empty
+  /// source, which has no projection; the loops are empty
   bool failed = false;
-  std::string failure;
 };
 
 class DoubleViewer {
