@@ -24,6 +24,7 @@ add_executable(penumbra_tests
   io/test_gltf.cpp
   cli/test_compare.cpp
   skeleton/test_pairs.cpp
+  skeleton/test_events.cpp
   view/test_visible_region.cpp
   view/test_double_view.cpp
   view/test_view_update.cpp

@@ -17,6 +17,7 @@ void register_check(CLI::App& app, Outcome& outcome);
 void register_solve(CLI::App& app, Outcome& outcome);
 void register_ff(CLI::App& app, Outcome& outcome);
 void register_skeleton(CLI::App& app, Outcome& outcome);
+void register_events(CLI::App& app, Outcome& outcome);
 void register_bench(CLI::App& app, Outcome& outcome);
 void register_export_reference(CLI::App& app, Outcome& outcome);
 void register_compare(CLI::App& app, Outcome& outcome);

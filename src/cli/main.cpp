@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   register_solve(app, outcome);
   register_ff(app, outcome);
   register_skeleton(app, outcome);
+  register_events(app, outcome);
   register_bench(app, outcome);
   register_export_reference(app, outcome);
   register_compare(app, outcome);

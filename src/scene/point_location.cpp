@@ -6,18 +6,21 @@
 
 namespace penumbra {
 
+bool polygon_contains(const Scene& scene, int polygon, const Point_3& p) {
+  // On the polygon's plane, then inside or on the boundary of its projection
+  const Polygon& poly = scene.polygons[static_cast<std::size_t>(polygon)];
+  std::vector<Point_3> pts = scene.points_of(poly);
+  if (sgn(dot(poly.normal, p - pts[0])) != 0) return false;
+  int axis = dominant_axis(poly.normal);
+  std::vector<Point_2> flat;
+  for (const Point_3& v : pts) flat.push_back(project(v, axis, false));
+  return bounded_side(flat, project(p, axis, false)) != BoundedSide::outside;
+}
+
 std::vector<int> polygons_containing(const Scene& scene, const Point_3& p) {
   std::vector<int> out;
-  for (std::size_t i = 0; i < scene.polygons.size(); ++i) {
-    // On the polygon's plane, then inside or on the boundary of its projection
-    const Polygon& poly = scene.polygons[i];
-    std::vector<Point_3> pts = scene.points_of(poly);
-    if (sgn(dot(poly.normal, p - pts[0])) != 0) continue;
-    int axis = dominant_axis(poly.normal);
-    std::vector<Point_2> flat;
-    for (const Point_3& v : pts) flat.push_back(project(v, axis, false));
-    if (bounded_side(flat, project(p, axis, false)) != BoundedSide::outside) out.push_back(static_cast<int>(i));
-  }
+  for (std::size_t i = 0; i < scene.polygons.size(); ++i)
+    if (polygon_contains(scene, static_cast<int>(i), p)) out.push_back(static_cast<int>(i));
   return out;
 }
 

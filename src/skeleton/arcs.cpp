@@ -557,6 +557,15 @@ std::vector<Arc> LazyArcs::between(int p, int q) {
   return out;
 }
 
+std::vector<Arc> LazyArcs::ending_on(int p) {
+  m->make_ready(p);
+  std::vector<Arc> out;
+  for (const auto& [pair, ids] : m->by_pair)
+    if (pair[0] == p || pair[1] == p)
+      for (int id : ids) out.push_back(m->arcs[static_cast<std::size_t>(id)]);
+  return out;
+}
+
 std::size_t LazyArcs::supports_traced() const { return m->traced.size(); }
 std::size_t LazyArcs::arcs_traced() const { return m->arcs.size(); }
 const ArcCounts& LazyArcs::counts() const { return m->counts; }

@@ -13,6 +13,9 @@ namespace penumbra {
 /// bounds; coincident polygons (the Cornell light in its ceiling) both contain their common points.
 /// Cost: O(total vertices) exact operations.
 std::vector<int> polygons_containing(const Scene& scene, const Point_3& p);
+/// Whether the closed region of polygon `polygon` (an index into Scene::polygons) contains p: on
+/// its plane, inside or on its boundary. Exact. Cost: O(its vertices).
+bool polygon_contains(const Scene& scene, int polygon, const Point_3& p);
 
 /// Where a query point with a normal lies on a scene.
 struct PointLocation {

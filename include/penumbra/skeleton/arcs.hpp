@@ -151,6 +151,9 @@ public:
   /// naming a polygon traces the supports of the nodes reaching it not yet traced and files their
   /// arcs by pair; a pair whose polygons were both named before costs a tree lookup.
   std::vector<Arc> between(int p, int q);
+  /// Every arc with polygon P (-1: null) as an extremity, whatever the other: P's trees of every
+  /// pair, as between() files them.
+  std::vector<Arc> ending_on(int p);
   /// Supports traced so far, and the arcs they hold (all pairs').
   std::size_t supports_traced() const;
   std::size_t arcs_traced() const;

@@ -1,0 +1,150 @@
+#pragma once
+// Visibility events on a receiver (paper sec. 6.2-6.3): the curves of a receiver polygon where the
+// view of a source polygon changes, read off the Visibility Skeleton's arcs between the two
+// (sec. 2.1: the arcs of a polygon pair are exactly the one-parameter families of lines leaving
+// the source and landing on the receiver with a visual event's generators). Each arc's lines hit
+// the receiver's plane along a curve: a segment for a pencil (EV: a vertex and an edge; Fv, FE:
+// lines in a face's plane through a point) and a conic for a regulus (EEE: three skew edges).
+// Geometry is exact: segment end points are rational, conics have rational coefficients, end
+// points coming from E4 lines are in Q(sqrt r); the polyline given for insertion into a mesh has
+// exact rational vertices on the conic. docs/design.md, "Events on a receiver".
+
+#include "penumbra/exact/degeneracy.hpp"
+#include "penumbra/exact/point.hpp"
+#include "penumbra/exact/quadratic_number.hpp"
+#include "penumbra/scene/contacts.hpp"
+#include "penumbra/skeleton/arcs.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+namespace penumbra {
+
+class ExactViewer;
+
+/// What an event bounds, by the exact view of the source from a point of it: the visible area is
+/// continuous, so it is zero on an umbra's edge and full on the penumbra's outer edge. A hard edge,
+/// lit on one side and dark on the other, is an umbra boundary. Degenerate: on lines in a
+/// blocker's plane (Fv and FE events) the face seen edge-on hides nothing at the point itself, so
+/// such an event in a penumbra can be a light boundary of zero width.
+enum class EventKind : std::uint8_t {
+  umbra_boundary,   ///< the source is hidden from the event's points: the umbra's edge
+  light_boundary,   ///< all of it is visible from them: the outer edge of the penumbra
+  penumbra_interior ///< part of it is visible
+};
+std::string_view to_string(EventKind k);
+
+enum class EventShape : std::uint8_t {
+  segment, ///< a pencil's lines: a straight segment
+  conic,   ///< a regulus's lines: an arc of a conic
+};
+std::string_view to_string(EventShape s);
+
+/// Where a generator lies: on the source polygon (its vertex, edge or plane), or elsewhere.
+enum class GeneratorRole : std::uint8_t { source, blocker };
+std::string_view to_string(GeneratorRole r);
+
+struct EventGenerator {
+  enum class Kind : std::uint8_t { vertex, edge, plane } kind = Kind::vertex;
+  int index = 0; ///< scene vertex, skeleton edge, or the smallest-index face of the plane
+  GeneratorRole role = GeneratorRole::blocker;
+  friend auto operator<=>(const EventGenerator&, const EventGenerator&) = default;
+};
+
+/// The receiver's plane as a(x) u + b(x) v + origin, u and v orthogonal and rational: conic
+/// coefficients are in (a, b).
+struct ReceiverFrame {
+  Point_3 origin;
+  Vector_3 u, v;
+  Point_2 coordinates(const Point_3& x) const; ///< exact, for x in the plane
+};
+
+/// An end point of an event: exact (rational, or in Q(sqrt r) when it comes from an E4 line), and
+/// the rational point a mesh takes for it (the same point unless `rounded`).
+struct EventEnd {
+  QuadraticPoint_3 exact;
+  Point_3 rational;
+  /// The exact end is irrational: `rational` is the point of the event's curve at the dyadic
+  /// parameter nearest the E4 line's on the first edge, rounded towards the event's interior,
+  /// with the fewest bits (8 or more) that put it within the polyline tolerance of the exact end.
+  bool rounded = false;
+  int node = -1; ///< the skeleton node whose line ends the event there; -1 at a crossing
+  /// Another event crosses or ends on this one here, and the piece's kind may change: a segment
+  /// is cut at the exact crossing point; a conic at the polyline vertex nearest it (exactly on
+  /// the conic, within one polyline piece of the crossing).
+  bool crossing = false;
+};
+
+/// One piece of an arc's curve on the receiver: between its end nodes, or between points where
+/// other events cross it (the view of the source changes combinatorially only there, so one kind
+/// holds along the piece).
+struct ReceiverEvent {
+  ArcSupport support;         ///< the arc's swath: its type and generators
+  std::array<int, 2> nodes{}; ///< the arc's end nodes
+  EventShape shape = EventShape::segment;
+  EventKind kind = EventKind::penumbra_interior;
+  std::vector<EventGenerator> generators; ///< the support's and the arc's extra contacts, sorted
+  std::array<EventEnd, 2> ends;
+  Point_3 sample; ///< an exact point of the event's interior (the arc's traced line on the receiver)
+  /// Conics: c[0] a^2 + c[1] ab + c[2] b^2 + c[3] a + c[4] b + c[5] = 0 in the receiver's frame,
+  /// integer coefficients with no common factor. Empty for segments.
+  std::vector<Rational> conic;
+  /// Exact rational points from ends[0].rational to ends[1].rational on the curve (two for a
+  /// segment); between two consecutive vertices the curve is within `polyline_bound` of the chord
+  /// (measured at the parameter midpoint of each piece).
+  std::vector<Point_3> polyline;
+  std::vector<Rational> polyline_parameters; ///< conics: each vertex's transversal, by where it meets the first edge
+  double polyline_bound = 0;
+  std::vector<Degeneracy> tags; ///< the arc's, and coincident_discontinuities when merged; sorted
+  /// Other arcs giving the same curve (reported once): their supports and end nodes.
+  std::vector<std::pair<ArcSupport, std::array<int, 2>>> coincident;
+};
+
+struct ReceiverEvents {
+  int source = -1, receiver = -1;
+  ReceiverFrame frame;
+  std::vector<ReceiverEvent> events;
+  std::size_t arcs = 0;        ///< arcs between the two found (after the tie rule below)
+  std::size_t on_boundary = 0; ///< dropped: the curve lies on the receiver's boundary or is a point
+  std::size_t coincident = 0;  ///< arcs merged into another event with the same curve
+  /// dropped: every line meets a generator lying in the receiver's plane whose polygons all lie
+  /// in that plane (coplanar polygons do not hide the receiver's points: the view does not change)
+  std::size_t in_receiver_plane = 0;
+  std::size_t pieces = 0; ///< events after cutting the curves where others cross them
+  bool facing = false;    ///< some point of each is strictly in front of the other
+};
+
+/// Events between polygons of one scene, with the lazy arcs shared between requests.
+class EventFinder {
+public:
+  /// `viewer` classifies kinds (views at sample points); `contacts` name the polygons an arc may
+  /// be filed under where it lands on the source or the receiver at a point they share.
+  EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
+              const std::vector<Contact>& contacts);
+  ~EventFinder();
+  EventFinder(EventFinder&&) noexcept;
+  EventFinder& operator=(EventFinder&&) noexcept;
+
+  /// Every visual event between polygon `source` and polygon `receiver` (indices into
+  /// Scene::polygons) on the receiver: the arcs whose lines leave the source's closed region
+  /// and land on the receiver's. The skeleton files a line landing where polygons meet under
+  /// one of them; this takes the arcs of the source's and the receiver's neighbours and contact
+  /// partners too and keeps those whose lines reach both at the free segment's ends, so the
+  /// answer does not depend on polygon order. `tolerance` is the polyline's (a length; callers
+  /// pass a fraction of the receiver's diameter).
+  /// Exact; cost: the lazy arcs of the polygons named, one exact view per event (its kind).
+  ReceiverEvents between(int source, int receiver, double tolerance);
+
+private:
+  struct State;
+  std::unique_ptr<State> m;
+};
+
+/// The diameter of a polygon (rounded): the default polyline tolerance is 1e-6 of it.
+double polygon_diameter(const Scene& scene, int polygon);
+
+} // namespace penumbra

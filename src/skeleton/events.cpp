@@ -1,0 +1,720 @@
+// Visibility events on a receiver from the skeleton's arcs (paper sec. 6.2-6.3). docs/design.md,
+// "Events on a receiver".
+#include "penumbra/skeleton/events.hpp"
+
+#include "penumbra/exact/polygon_2.hpp"
+#include "penumbra/scene/point_location.hpp"
+#include "penumbra/exact/predicates.hpp"
+#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/view/element.hpp"
+#include "penumbra/view/visible_region.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace penumbra {
+
+std::string_view to_string(EventKind k) {
+  switch (k) {
+  case EventKind::umbra_boundary:
+    return "umbra_boundary";
+  case EventKind::light_boundary:
+    return "light_boundary";
+  case EventKind::penumbra_interior:
+    return "penumbra_interior";
+  }
+  return "?";
+}
+
+std::string_view to_string(EventShape s) {
+  switch (s) {
+  case EventShape::segment:
+    return "segment";
+  case EventShape::conic:
+    return "conic";
+  }
+  return "?";
+}
+
+std::string_view to_string(GeneratorRole r) {
+  switch (r) {
+  case GeneratorRole::source:
+    return "source";
+  case GeneratorRole::blocker:
+    return "blocker";
+  }
+  return "?";
+}
+
+Point_2 ReceiverFrame::coordinates(const Point_3& x) const {
+  Vector_3 w = x - origin;
+  Rational a = dot(w, u) / dot(u, u), b = dot(w, v) / dot(v, v);
+  return {a, b};
+}
+
+double polygon_diameter(const Scene& scene, int polygon) {
+  const Polygon& p = scene.polygons[static_cast<std::size_t>(polygon)];
+  double best = 0;
+  for (int a : p.vertices)
+    for (int b : p.vertices) {
+      Vector_3 d = scene.vertices[static_cast<std::size_t>(a)] - scene.vertices[static_cast<std::size_t>(b)];
+      best = std::max(best, std::sqrt(to_real(dot(d, d))));
+    }
+  return best;
+}
+
+namespace {
+
+struct Plane {
+  Vector_3 n;
+  Point_3 o;
+};
+
+Plane plane_of(const Scene& scene, int f) {
+  const Polygon& p = scene.polygons[static_cast<std::size_t>(f)];
+  return {p.normal, scene.vertices[static_cast<std::size_t>(p.vertices.front())]};
+}
+
+std::optional<Point_3> hit(const Point_3& p, const Vector_3& d, const Plane& pl) {
+  Rational nd = dot(pl.n, d);
+  if (sgn(nd) == 0) return std::nullopt;
+  Rational t = dot(pl.n, pl.o - p) / nd;
+  return p + t * d;
+}
+
+std::optional<Rational> hit_parameter(const Point_3& p, const Vector_3& d, const Plane& pl) {
+  Rational nd = dot(pl.n, d);
+  if (sgn(nd) == 0) return std::nullopt;
+  return dot(pl.n, pl.o - p) / nd;
+}
+
+std::optional<QuadraticPoint_3> hit(const QuadraticPoint_3& p, const QuadraticVector_3& d, const Plane& pl) {
+  QuadraticVector_3 n = lift(pl.n);
+  QuadraticNumber nd = dot(n, d);
+  if (sign_of(nd) == Sign::zero) return std::nullopt;
+  QuadraticNumber t = dot(n, lift(pl.o) - p) / nd;
+  return p + t * d;
+}
+
+
+Real distance(const std::array<Real, 3>& a, const std::array<Real, 3>& b) {
+  return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+}
+std::array<Real, 3> to_real3(const Point_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
+std::array<Real, 3> to_real3(const QuadraticPoint_3& p) { return {to_real(p.x), to_real(p.y), to_real(p.z)}; }
+
+/// Distance from m to the segment [a, b], in double.
+Real chord_distance(const Point_3& a, const Point_3& b, const Point_3& m) {
+  auto A = to_real3(a), B = to_real3(b), M = to_real3(m);
+  std::array<Real, 3> ab{B[0] - A[0], B[1] - A[1], B[2] - A[2]}, am{M[0] - A[0], M[1] - A[1], M[2] - A[2]};
+  Real len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+  Real s = len2 > 0 ? std::clamp((ab[0] * am[0] + ab[1] * am[1] + ab[2] * am[2]) / len2, 0.0, 1.0) : 0.0;
+  return distance({A[0] + s * ab[0], A[1] + s * ab[1], A[2] + s * ab[2]}, M);
+}
+
+/// The null vector of a 9 x 10 rational matrix of rank 9 (exact Gaussian elimination).
+std::array<Rational, 10> null_vector(std::vector<std::array<Rational, 10>> rows) {
+  std::vector<int> pivot_col;
+  std::size_t r = 0;
+  for (int c = 0; c < 10 && r < rows.size(); ++c) {
+    std::size_t piv = r;
+    while (piv < rows.size() && sgn(rows[piv][static_cast<std::size_t>(c)]) == 0) ++piv;
+    if (piv == rows.size()) continue;
+    std::swap(rows[r], rows[piv]);
+    Rational inv = 1 / rows[r][static_cast<std::size_t>(c)];
+    for (Rational& x : rows[r]) x *= inv;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      if (i == r || sgn(rows[i][static_cast<std::size_t>(c)]) == 0) continue;
+      Rational f = rows[i][static_cast<std::size_t>(c)];
+      for (std::size_t k = 0; k < 10; ++k) rows[i][k] -= f * rows[r][k];
+    }
+    pivot_col.push_back(c);
+    ++r;
+  }
+  int free = -1;
+  for (int c = 0; c < 10 && free < 0; ++c)
+    if (std::find(pivot_col.begin(), pivot_col.end(), c) == pivot_col.end()) free = c;
+  if (r != 9 || free < 0) throw std::logic_error("events: three skew lines lie on more than one quadric");
+  std::array<Rational, 10> x{};
+  x[static_cast<std::size_t>(free)] = 1;
+  for (std::size_t i = 0; i < r; ++i)
+    x[static_cast<std::size_t>(pivot_col[i])] = -rows[i][static_cast<std::size_t>(free)];
+  return x;
+}
+
+/// Integer coefficients with no common factor, the first non-zero one positive.
+std::vector<Rational> primitive(std::vector<Rational> c) {
+  mpz_class l = 1, g = 0;
+  for (const Rational& x : c) l = lcm(l, x.get_den());
+  for (Rational& x : c) {
+    x *= l;
+    x.canonicalize();
+    g = gcd(g, x.get_num());
+  }
+  int first_sign = 0;
+  for (const Rational& x : c)
+    if (sgn(x) != 0) {
+      first_sign = sgn(x);
+      break;
+    }
+  if (g == 0) return c;
+  for (Rational& x : c) {
+    x /= g;
+    if (first_sign < 0) x = -x;
+    x.canonicalize();
+  }
+  return c;
+}
+
+/// The regulus of lines meeting three pairwise skew lines, as the quadric through them, and its
+/// trace on the receiver's plane.
+struct Regulus {
+  std::array<Point_3, 3> p;
+  std::array<Vector_3, 3> u;
+
+  /// Coefficients of x^2, y^2, z^2, xy, xz, yz, x, y, z, 1 of the unique quadric holding the three
+  /// lines: it vanishes at three points of each (a quadratic along a line with three roots).
+  std::array<Rational, 10> quadric() const {
+    std::vector<std::array<Rational, 10>> rows;
+    for (std::size_t k = 0; k < 3; ++k)
+      for (int s = 0; s < 3; ++s) {
+        Point_3 x = p[k] + Rational(s) * u[k];
+        rows.push_back({x.x * x.x, x.y * x.y, x.z * x.z, x.x * x.y, x.x * x.z, x.y * x.z, x.x, x.y, x.z, Rational(1)});
+      }
+    return null_vector(std::move(rows));
+  }
+
+  /// The quadric on o + a U + b V: the six coefficients of a^2, ab, b^2, a, b, 1.
+  std::vector<Rational> conic(const ReceiverFrame& f) const {
+    std::array<Rational, 10> q = quadric();
+    auto quad = [&](const Vector_3& a, const Vector_3& b) -> Rational { // the symmetric bilinear form
+      return q[0] * a.x * b.x + q[1] * a.y * b.y + q[2] * a.z * b.z + q[3] * (a.x * b.y + a.y * b.x) / 2 +
+             q[4] * (a.x * b.z + a.z * b.x) / 2 + q[5] * (a.y * b.z + a.z * b.y) / 2;
+    };
+    auto lin = [&](const Vector_3& a) -> Rational { return q[6] * a.x + q[7] * a.y + q[8] * a.z; };
+    Vector_3 o = f.origin - Point_3{0, 0, 0};
+    return primitive({quad(f.u, f.u), 2 * quad(f.u, f.v), quad(f.v, f.v), 2 * quad(o, f.u) + lin(f.u),
+                      2 * quad(o, f.v) + lin(f.v), quad(o, o) + lin(o) + q[9]});
+  }
+
+  /// The transversal through the point of the first line at parameter t, on the receiver's plane.
+  std::optional<Point_3> on_plane(const Rational& t, const Plane& pl) const {
+    Point_3 x = p[0] + t * u[0];
+    Vector_3 d = cross(cross(p[1] - x, u[1]), cross(p[2] - x, u[2]));
+    if (d.is_zero()) return std::nullopt;
+    return hit(x, d, pl);
+  }
+
+  /// Parameter on the first line where a node's line meets it.
+  QuadraticNumber parameter(const Node& n) const {
+    QuadraticPoint_3 p0 = lift(p[0]);
+    QuadraticVector_3 u0 = lift(u[0]);
+    QuadraticVector_3 du = cross(u0, n.direction);
+    return dot(cross(n.point - p0, n.direction), du) / dot(du, du);
+  }
+};
+
+Rational evaluate_conic(const std::vector<Rational>& c, const Point_2& x) {
+  return c[0] * x.x * x.x + c[1] * x.x * x.y + c[2] * x.y * x.y + c[3] * x.x + c[4] * x.y + c[5];
+}
+
+/// The dyadic rational k/2^bits nearest x on the side `up` (ceiling) or not (floor); x irrational.
+Rational dyadic(const QuadraticNumber& x, int bits, bool up) {
+  mpz_class scale = 1;
+  scale <<= bits;
+  Rational guess(std::floor(to_real(x) * std::ldexp(1.0, bits)));
+  mpz_class k = guess.get_num() / guess.get_den();
+  auto at = [&](const mpz_class& j) {
+    Rational r(j, scale);
+    r.canonicalize();
+    return r;
+  };
+  while (compare(QuadraticNumber(at(k), 0, 0), x) > 0) --k;
+  while (compare(QuadraticNumber(at(k + 1), 0, 0), x) <= 0) ++k;
+  return up ? at(k + 1) : at(k);
+}
+
+/// A chord's box in double, widened so that boxes of chords that meet exactly always overlap.
+struct Box2 {
+  std::array<double, 3> lo{}, hi{};
+  bool meets(const Box2& o) const {
+    for (std::size_t k = 0; k < 3; ++k)
+      if (hi[k] < o.lo[k] || o.hi[k] < lo[k]) return false;
+    return true;
+  }
+};
+
+std::vector<Box2> chord_boxes(const std::vector<Point_3>& polyline) {
+  std::vector<Box2> out;
+  for (std::size_t k = 0; k + 1 < polyline.size(); ++k) {
+    auto a = to_real3(polyline[k]), b = to_real3(polyline[k + 1]);
+    Box2 box;
+    for (std::size_t c = 0; c < 3; ++c) {
+      double pad = 1e-9 * (std::abs(a[c]) + std::abs(b[c]) + 1);
+      box.lo[c] = std::min(a[c], b[c]) - pad;
+      box.hi[c] = std::max(a[c], b[c]) + pad;
+    }
+    out.push_back(box);
+  }
+  return out;
+}
+
+/// Where chord [c, d] meets chord [a, b] (coplanar, in the plane with normal n): the parameters
+/// s in [0, 1] along a -> b, exactly; for collinear chords, where c and d fall strictly inside.
+std::vector<Rational> chord_crossings(const Point_3& a, const Point_3& b, const Point_3& c, const Point_3& d,
+                                      const Vector_3& n) {
+  Vector_3 u = b - a, w = d - c;
+  Rational den = dot(cross(u, w), n);
+  if (sgn(den) == 0) {
+    if (sgn(dot(cross(c - a, u), n)) != 0) return {}; // parallel lines
+    Rational l2 = dot(u, u);
+    std::vector<Rational> out;
+    for (const Point_3& x : {c, d}) {
+      Rational s = dot(x - a, u) / l2;
+      if (s > 0 && s < 1) out.push_back(s);
+    }
+    return out;
+  }
+  Rational s = dot(cross(c - a, w), n) / den, t = dot(cross(c - a, u), n) / den;
+  if (s < 0 || s > 1 || t < 0 || t > 1) return {};
+  return {s};
+}
+
+} // namespace
+
+struct EventFinder::State {
+  State(const SkeletonScene& s, const SkeletonNodes& n, const ExactViewer& v, const std::vector<Contact>& contacts)
+      : sk(s), nodes(n), viewer(v), lazy(s, n), plane_index(SkeletonArcs::face_planes(s)), partners(s.faces().size()) {
+    const Scene& scene = s.scene();
+    for (std::size_t f = 0; f < scene.polygons.size(); ++f) {
+      std::set<int> around{static_cast<int>(f)};
+      for (int v2 : scene.polygons[f].vertices)
+        for (int g : s.vertices()[static_cast<std::size_t>(v2)].faces) around.insert(g);
+      partners[f] = around;
+    }
+    for (const Contact& c : contacts) {
+      if (c.kind == ContactKind::crossing) continue;
+      partners[static_cast<std::size_t>(c.a)].insert(c.b);
+      partners[static_cast<std::size_t>(c.b)].insert(c.a);
+    }
+  }
+
+  const Scene& scene() const { return sk.scene(); }
+
+  /// Whether the line p + t d lands on polygon x where it is filed under polygon q: it meets both
+  /// planes at one point, in both closed polygons.
+  bool lands_on(const Point_3& p, const Vector_3& d, int x, int q) const {
+    std::optional<Point_3> on_x = hit(p, d, plane_of(scene(), x));
+    if (!on_x || !polygon_contains(scene(), x, *on_x)) return false;
+    if (q == x) return true;
+    std::optional<Point_3> on_q = hit(p, d, plane_of(scene(), q));
+    return on_q && *on_q == *on_x && polygon_contains(scene(), q, *on_q);
+  }
+
+  /// Whether the arc, filed under polygon qr, joins the source and the receiver: its lines land on
+  /// the receiver's closed region at qr's end, and at the other end land on the source's, or meet
+  /// a vertex or an edge of the source as a generator (a thin source, whose boundary a line
+  /// grazes without ending there).
+  bool reaches(const Arc& a, int source, int receiver, int qr) const {
+    if (a.extremities[0] != qr && a.extremities[1] != qr) return false;
+    if (!lands_on(a.point, a.direction, receiver, qr)) return false;
+    int other = a.extremities[0] == qr ? a.extremities[1] : a.extremities[0];
+    if (other >= 0 && partners[static_cast<std::size_t>(source)].count(other) &&
+        lands_on(a.point, a.direction, source, other))
+      return true;
+    std::vector<EventGenerator> g = generators_of(a, source);
+    bool grazes_source = std::any_of(g.begin(), g.end(), [](const EventGenerator& x) {
+      return x.role == GeneratorRole::source && x.kind != EventGenerator::Kind::plane;
+    });
+    return grazes_source && generators_between(a, g, source, receiver);
+  }
+
+  /// Whether every generator of the arc's line lies between the receiver and the source along it:
+  /// a generator beyond a thin source it grazes changes what is seen past the source, not the view
+  /// of the source.
+  bool generators_between(const Arc& a, const std::vector<EventGenerator>& g, int source, int receiver) const {
+    std::optional<Rational> ts = hit_parameter(a.point, a.direction, plane_of(scene(), source)),
+                            tr = hit_parameter(a.point, a.direction, plane_of(scene(), receiver));
+    if (!ts || !tr) return false;
+    Rational lo = std::min(*ts, *tr), hi = std::max(*ts, *tr);
+    const Vector_3& d = a.direction;
+    for (const EventGenerator& x : g) {
+      std::optional<Rational> t;
+      if (x.kind == EventGenerator::Kind::vertex) {
+        t = dot(sk.point(x.index) - a.point, d) / dot(d, d);
+      } else if (x.kind == EventGenerator::Kind::edge) {
+        const SkeletonEdge& e = sk.edges()[static_cast<std::size_t>(x.index)];
+        Vector_3 u = sk.point(e.v1) - sk.point(e.v0), du = cross(d, u);
+        if (du.is_zero()) continue; // the line holds the edge (tagged degenerate)
+        t = dot(cross(sk.point(e.v0) - a.point, u), du) / dot(du, du);
+      }
+      if (t && (*t < lo || *t > hi)) return false;
+    }
+    return true;
+  }
+
+  std::vector<EventGenerator> generators_of(const Arc& a, int source) const {
+    const Polygon& s = scene().polygons[static_cast<std::size_t>(source)];
+    auto vertex = [&](int v) {
+      bool on = std::find(s.vertices.begin(), s.vertices.end(), v) != s.vertices.end();
+      return EventGenerator{EventGenerator::Kind::vertex, v, on ? GeneratorRole::source : GeneratorRole::blocker};
+    };
+    auto edge = [&](int e) {
+      const std::vector<int>& f = sk.edges()[static_cast<std::size_t>(e)].faces;
+      bool on = std::binary_search(f.begin(), f.end(), source);
+      return EventGenerator{EventGenerator::Kind::edge, e, on ? GeneratorRole::source : GeneratorRole::blocker};
+    };
+    auto plane = [&](int f) {
+      bool on = plane_index[static_cast<std::size_t>(source)] == f;
+      return EventGenerator{EventGenerator::Kind::plane, f, on ? GeneratorRole::source : GeneratorRole::blocker};
+    };
+    std::set<EventGenerator> out;
+    if (a.support.vertex >= 0) out.insert(vertex(a.support.vertex));
+    for (int e : a.support.edges)
+      if (e >= 0) out.insert(edge(e));
+    if (a.support.plane >= 0) out.insert(plane(a.support.plane));
+    for (int v : a.extra_vertices) out.insert(vertex(v));
+    for (int e : a.extra_edges) out.insert(edge(e));
+    for (int f : a.extra_planes) out.insert(plane(f));
+    return {out.begin(), out.end()};
+  }
+
+  /// Whether the arc's generators put its curve on the receiver's boundary or make it a point: a
+  /// vertex of the receiver, one of its edges, or its plane.
+  bool on_receiver(const Arc& a, int receiver) const {
+    const Polygon& r = scene().polygons[static_cast<std::size_t>(receiver)];
+    auto vertex = [&](int v) { return std::find(r.vertices.begin(), r.vertices.end(), v) != r.vertices.end(); };
+    auto edge = [&](int e) {
+      const std::vector<int>& f = sk.edges()[static_cast<std::size_t>(e)].faces;
+      return std::binary_search(f.begin(), f.end(), receiver);
+    };
+    if (a.support.vertex >= 0 && vertex(a.support.vertex)) return true;
+    for (int e : a.support.edges)
+      if (e >= 0 && edge(e)) return true;
+    return a.support.plane >= 0 && a.support.plane == plane_index[static_cast<std::size_t>(receiver)];
+  }
+
+  /// Whether a generator of the arc lies in the receiver's plane with all its polygons there: the
+  /// exact viewer's rule (a polygon whose plane holds the point does not block) makes such a
+  /// curve no change of the receiver's view.
+  bool hidden_by_coplanar(const Arc& a, int receiver) const {
+    int rp = plane_index[static_cast<std::size_t>(receiver)];
+    auto coplanar = [&](const std::vector<int>& faces) {
+      return std::all_of(faces.begin(), faces.end(),
+                         [&](int f) { return plane_index[static_cast<std::size_t>(f)] == rp; });
+    };
+    std::vector<int> vertices = a.extra_vertices, edges = a.extra_edges;
+    if (a.support.vertex >= 0) vertices.push_back(a.support.vertex);
+    for (int e : a.support.edges)
+      if (e >= 0) edges.push_back(e);
+    for (int v : vertices)
+      if (coplanar(sk.vertices()[static_cast<std::size_t>(v)].faces)) return true;
+    for (int e : edges)
+      if (coplanar(sk.edges()[static_cast<std::size_t>(e)].faces)) return true;
+    return false;
+  }
+
+  /// The kind of an event piece from the exact view at a point x of it: the visible area is
+  /// continuous, so a side seeing none of the source (or all of it) makes the area at x zero (or
+  /// full).
+  EventKind kind_at(int source, const Point_3& x) const {
+    VisibleRegion region = viewer.visible_region(Element::whole(scene(), source), x);
+    Vector_3 seen = region.vector_area_2x();
+    if (seen.is_zero()) return EventKind::umbra_boundary;
+    if (seen == scene().polygons[static_cast<std::size_t>(source)].normal) return EventKind::light_boundary;
+    return EventKind::penumbra_interior;
+  }
+
+  /// The event of a pencil arc: the segment between its end nodes' points on the receiver.
+  bool pencil_curve(const Arc& a, const Plane& pl, ReceiverEvent& ev) const {
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Node& n = nodes.nodes()[static_cast<std::size_t>(a.nodes[k])];
+      std::optional<QuadraticPoint_3> x = hit(n.point, n.direction, pl);
+      if (!x || !x->x.is_rational() || !x->y.is_rational() || !x->z.is_rational()) return false;
+      ev.ends[k] = EventEnd{*x, {x->x.rational_part(), x->y.rational_part(), x->z.rational_part()}, false, a.nodes[k]};
+    }
+    if (ev.ends[0].rational == ev.ends[1].rational) return false;
+    ev.shape = EventShape::segment;
+    ev.polyline = {ev.ends[0].rational, ev.ends[1].rational};
+    return true;
+  }
+
+  /// The event of a regulus arc: a conic arc, its implicit equation, its polyline.
+  bool regulus_curve(const Arc& a, const Plane& pl, const ReceiverFrame& frame, double tolerance,
+                     ReceiverEvent& ev) const {
+    Regulus g = regulus_of(a.support);
+    std::array<QuadraticNumber, 2> tau;
+    std::array<Rational, 2> t;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const Node& n = nodes.nodes()[static_cast<std::size_t>(a.nodes[k])];
+      std::optional<QuadraticPoint_3> x = hit(n.point, n.direction, pl);
+      if (!x) return false;
+      ev.ends[k].exact = *x;
+      ev.ends[k].node = a.nodes[k];
+      tau[k] = g.parameter(n);
+    }
+    bool increasing = compare(tau[0], tau[1]) < 0;
+    for (std::size_t k = 0; k < 2; ++k) {
+      EventEnd& end = ev.ends[k];
+      if (tau[k].is_rational()) {
+        t[k] = tau[k].rational_part();
+        std::optional<Point_3> x = g.on_plane(t[k], pl);
+        if (!x || lift(*x) != end.exact) throw std::logic_error("events: a regulus end off its node's line");
+        end.rational = *x;
+        continue;
+      }
+      // Towards the interior: up from the lower parameter, down from the upper one.
+      bool up = (k == 0) == increasing;
+      for (int bits = 8;; ++bits) {
+        t[k] = dyadic(tau[k], bits, up);
+        std::optional<Point_3> x = g.on_plane(t[k], pl);
+        std::strong_ordering c = compare(QuadraticNumber(t[k], 0, 0), tau[1 - k]);
+        bool inside = up ? c < 0 : c > 0;
+        if (x && inside && (distance(to_real3(*x), to_real3(end.exact)) <= tolerance || bits >= 96)) {
+          end.rational = *x;
+          end.rounded = true;
+          break;
+        }
+      }
+    }
+    if (ev.ends[0].rational == ev.ends[1].rational) return false;
+    ev.shape = EventShape::conic;
+    ev.conic = g.conic(frame);
+    ev.polyline = {ev.ends[0].rational};
+    ev.polyline_parameters = {t[0]};
+    subdivide(g, pl, t[0], t[1], ev.ends[0].rational, ev.ends[1].rational, tolerance, 0, ev);
+    for (const Point_3& x : ev.polyline)
+      if (sgn(evaluate_conic(ev.conic, frame.coordinates(x))) != 0)
+        throw std::logic_error("events: a polyline vertex off its conic");
+    return true;
+  }
+
+  /// Append the curve's vertices after `a` up to `b` (parameters ta, tb on the first line).
+  void subdivide(const Regulus& g, const Plane& pl, const Rational& ta, const Rational& tb, const Point_3& a,
+                 const Point_3& b, double tolerance, int depth, ReceiverEvent& ev) const {
+    Rational tm = (ta + tb) / 2;
+    std::optional<Point_3> m = g.on_plane(tm, pl);
+    if (!m) throw std::logic_error("events: a transversal inside a regulus arc misses the receiver's plane");
+    double dev = chord_distance(a, b, *m);
+    if ((dev > tolerance || depth < 2) && depth < 40) {
+      subdivide(g, pl, ta, tm, a, *m, tolerance, depth + 1, ev);
+      subdivide(g, pl, tm, tb, *m, b, tolerance, depth + 1, ev);
+      return;
+    }
+    ev.polyline_bound = std::max(ev.polyline_bound, dev);
+    ev.polyline.push_back(b);
+    ev.polyline_parameters.push_back(tb);
+  }
+
+  /// Each curve cut where another event's polyline crosses or touches it; each piece's kind from
+  /// the exact view at a point of its interior on the curve.
+  std::vector<ReceiverEvent> cut_at_crossings(const std::vector<ReceiverEvent>& events, const Plane& pl,
+                                              int source) const {
+    std::vector<std::vector<Box2>> boxes;
+    for (const ReceiverEvent& e : events) boxes.push_back(chord_boxes(e.polyline));
+    std::vector<ReceiverEvent> out;
+    for (std::size_t i = 0; i < events.size(); ++i) {
+      const ReceiverEvent& e = events[i];
+      std::set<std::pair<Rational, std::size_t>> cuts; // (parameter in [0, 1] on chord k, k)
+      for (std::size_t j = 0; j < events.size(); ++j) {
+        if (j == i) continue;
+        for (std::size_t k = 0; k + 1 < e.polyline.size(); ++k)
+          for (std::size_t l = 0; l + 1 < events[j].polyline.size(); ++l) {
+            if (!boxes[i][k].meets(boxes[j][l])) continue;
+            for (const Rational& c : chord_crossings(e.polyline[k], e.polyline[k + 1], events[j].polyline[l],
+                                                     events[j].polyline[l + 1], pl.n))
+              cuts.insert({c, k});
+          }
+      }
+      for (ReceiverEvent& piece : pieces_of(e, cuts, pl)) {
+        piece.kind = kind_at(source, piece.sample);
+        out.push_back(std::move(piece));
+      }
+    }
+    return out;
+  }
+
+  /// The pieces of e between its cuts: a segment at the exact points, a conic at the nearest
+  /// interior polyline vertices.
+  std::vector<ReceiverEvent> pieces_of(const ReceiverEvent& e, const std::set<std::pair<Rational, std::size_t>>& cuts,
+                                       const Plane& pl) const {
+    std::vector<ReceiverEvent> out;
+    auto cut_end = [](const Point_3& x) { return EventEnd{lift(x), x, false, -1, true}; };
+    if (e.shape == EventShape::segment) {
+      std::vector<Rational> at{0};
+      for (const auto& [s, k] : cuts)
+        if (s > at.back() && s < 1) at.push_back(s);
+      at.push_back(1);
+      const Point_3 &a = e.ends[0].rational, &b = e.ends[1].rational;
+      for (std::size_t k = 0; k + 1 < at.size(); ++k) {
+        ReceiverEvent p = e;
+        p.ends[0] = k == 0 ? e.ends[0] : cut_end(a + at[k] * (b - a));
+        p.ends[1] = k + 2 == at.size() ? e.ends[1] : cut_end(a + at[k + 1] * (b - a));
+        p.polyline = {p.ends[0].rational, p.ends[1].rational};
+        p.sample = a + ((at[k] + at[k + 1]) / 2) * (b - a);
+        out.push_back(std::move(p));
+      }
+      return out;
+    }
+    std::vector<std::size_t> at{0};
+    for (const auto& [s, k] : cuts) {
+      std::size_t v = s * 2 < 1 ? k : k + 1;
+      if (v > at.back() && v + 1 < e.polyline.size()) at.push_back(v);
+    }
+    at.push_back(e.polyline.size() - 1);
+    Regulus g = regulus_of(e.support);
+    for (std::size_t k = 0; k + 1 < at.size(); ++k) {
+      ReceiverEvent p = e;
+      std::size_t from = at[k], to = at[k + 1];
+      p.ends[0] = k == 0 ? e.ends[0] : cut_end(e.polyline[from]);
+      p.ends[1] = k + 2 == at.size() ? e.ends[1] : cut_end(e.polyline[to]);
+      p.polyline.assign(e.polyline.begin() + static_cast<std::ptrdiff_t>(from),
+                        e.polyline.begin() + static_cast<std::ptrdiff_t>(to) + 1);
+      p.polyline_parameters.assign(e.polyline_parameters.begin() + static_cast<std::ptrdiff_t>(from),
+                                   e.polyline_parameters.begin() + static_cast<std::ptrdiff_t>(to) + 1);
+      if (to - from >= 2) {
+        p.sample = e.polyline[(from + to) / 2];
+      } else {
+        std::optional<Point_3> x = g.on_plane((e.polyline_parameters[from] + e.polyline_parameters[to]) / 2, pl);
+        if (!x) throw std::logic_error("events: a transversal inside a regulus arc misses the receiver's plane");
+        p.sample = *x;
+      }
+      out.push_back(std::move(p));
+    }
+    return out;
+  }
+
+  Regulus regulus_of(const ArcSupport& s) const {
+    Regulus g;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const SkeletonEdge& e = sk.edges()[static_cast<std::size_t>(s.edges[k])];
+      g.p[k] = sk.point(e.v0);
+      g.u[k] = sk.point(e.v1) - g.p[k];
+    }
+    return g;
+  }
+
+  const SkeletonScene& sk;
+  const SkeletonNodes& nodes;
+  const ExactViewer& viewer;
+  LazyArcs lazy;
+  std::vector<int> plane_index;
+  std::vector<std::set<int>> partners;
+};
+
+EventFinder::EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
+                         const std::vector<Contact>& contacts)
+    : m(std::make_unique<State>(scene, nodes, viewer, contacts)) {}
+EventFinder::~EventFinder() = default;
+EventFinder::EventFinder(EventFinder&&) noexcept = default;
+EventFinder& EventFinder::operator=(EventFinder&&) noexcept = default;
+
+namespace {
+
+ReceiverFrame frame_of(const Scene& scene, int receiver) {
+  const Polygon& r = scene.polygons[static_cast<std::size_t>(receiver)];
+  ReceiverFrame f;
+  f.origin = scene.vertices[static_cast<std::size_t>(r.vertices[0])];
+  f.u = scene.vertices[static_cast<std::size_t>(r.vertices[1])] - f.origin;
+  f.v = cross(r.normal, f.u);
+  return f;
+}
+
+bool facing(const Scene& scene, int a, int b) {
+  Plane pa = plane_of(scene, a);
+  for (int v : scene.polygons[static_cast<std::size_t>(b)].vertices)
+    if (sgn(dot(pa.n, scene.vertices[static_cast<std::size_t>(v)] - pa.o)) > 0) return true;
+  return false;
+}
+
+bool same_curve(const ReceiverEvent& x, const ReceiverEvent& y) {
+  if (x.shape != y.shape || x.conic != y.conic) return false;
+  return (x.ends[0].exact == y.ends[0].exact && x.ends[1].exact == y.ends[1].exact) ||
+         (x.ends[0].exact == y.ends[1].exact && x.ends[1].exact == y.ends[0].exact);
+}
+
+/// Two segments on one line sharing more than a point.
+bool overlapping_segments(const ReceiverEvent& x, const ReceiverEvent& y) {
+  if (x.shape != EventShape::segment || y.shape != EventShape::segment) return false;
+  const Point_3 &a = x.ends[0].rational, &b = x.ends[1].rational, &c = y.ends[0].rational, &d = y.ends[1].rational;
+  if (!collinear(a, b, c) || !collinear(a, b, d)) return false;
+  Vector_3 u = b - a;
+  Rational s0 = 0, s1 = dot(u, u), t0 = dot(c - a, u), t1 = dot(d - a, u);
+  if (t0 > t1) std::swap(t0, t1);
+  return std::min(s1, t1) > std::max(s0, t0);
+}
+
+void add_tag(std::vector<Degeneracy>& tags, Degeneracy d) {
+  if (std::find(tags.begin(), tags.end(), d) == tags.end()) tags.push_back(d);
+  std::sort(tags.begin(), tags.end());
+}
+
+} // namespace
+
+ReceiverEvents EventFinder::between(int source, int receiver, double tolerance) {
+  const Scene& scene = m->scene();
+  ReceiverEvents out;
+  out.source = source;
+  out.receiver = receiver;
+  out.frame = frame_of(scene, receiver);
+  out.facing = facing(scene, source, receiver) && facing(scene, receiver, source);
+  Plane pl = plane_of(scene, receiver);
+  std::set<std::pair<ArcSupport, std::array<int, 2>>> seen;
+  for (int qr : m->partners[static_cast<std::size_t>(receiver)])
+    for (const Arc& a : m->lazy.ending_on(qr)) {
+      if (!m->reaches(a, source, receiver, qr) || !seen.insert({a.support, a.nodes}).second) continue;
+      ++out.arcs;
+      if (m->on_receiver(a, receiver)) {
+        ++out.on_boundary;
+        continue;
+      }
+      if (m->hidden_by_coplanar(a, receiver)) {
+        ++out.in_receiver_plane;
+        continue;
+      }
+      ReceiverEvent ev;
+      ev.support = a.support;
+      ev.nodes = a.nodes;
+      ev.generators = m->generators_of(a, source);
+      ev.tags = a.tags;
+      std::optional<Point_3> sample = hit(a.point, a.direction, pl);
+      bool ok = sample && (a.support.type == ArcType::EEE ? m->regulus_curve(a, pl, out.frame, tolerance, ev)
+                                                          : m->pencil_curve(a, pl, ev));
+      if (!ok || a.nodes[0] == a.nodes[1]) {
+        ++out.on_boundary;
+        continue;
+      }
+      ev.sample = *sample;
+      out.events.push_back(std::move(ev));
+    }
+  std::vector<ReceiverEvent> pieces = m->cut_at_crossings(out.events, pl, source);
+  out.pieces = pieces.size();
+  // Coincident curves: reported once, with every generator set.
+  std::vector<ReceiverEvent> merged;
+  for (ReceiverEvent& ev : pieces) {
+    auto same = std::find_if(merged.begin(), merged.end(), [&](const ReceiverEvent& x) { return same_curve(x, ev); });
+    if (same == merged.end()) {
+      merged.push_back(std::move(ev));
+      continue;
+    }
+    ++out.coincident;
+    same->coincident.emplace_back(ev.support, ev.nodes);
+    std::set<EventGenerator> g(same->generators.begin(), same->generators.end());
+    g.insert(ev.generators.begin(), ev.generators.end());
+    same->generators.assign(g.begin(), g.end());
+    add_tag(same->tags, Degeneracy::coincident_discontinuities);
+  }
+  for (std::size_t i = 0; i < merged.size(); ++i)
+    for (std::size_t j = i + 1; j < merged.size(); ++j)
+      if (overlapping_segments(merged[i], merged[j])) {
+        add_tag(merged[i].tags, Degeneracy::coincident_discontinuities);
+        add_tag(merged[j].tags, Degeneracy::coincident_discontinuities);
+      }
+  out.events = std::move(merged);
+  return out;
+}
+
+} // namespace penumbra
