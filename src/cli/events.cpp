@@ -59,12 +59,25 @@ nlohmann::ordered_json generator_json(const SkeletonScene& sk, const EventGenera
   return j;
 }
 
-nlohmann::ordered_json event_json(const SkeletonScene& sk, const ReceiverEvent& e) {
+/// What the event comes from: an arc (its swath type), a node lying in the receiver's plane (its
+/// node type), or a polygon passing through the receiver ("crossing").
+std::string origin_of(const SkeletonNodes& nodes, const ReceiverEvent& e) {
+  if (e.node >= 0) return std::string(to_string(nodes.nodes()[static_cast<std::size_t>(e.node)].type));
+  if (e.crossing_polygon >= 0) return "crossing";
+  return std::string(to_string(e.support.type));
+}
+
+nlohmann::ordered_json event_json(const SkeletonScene& sk, const SkeletonNodes& nodes, const ReceiverEvent& e) {
   nlohmann::ordered_json j;
-  j["type"] = to_string(e.support.type);
+  j["type"] = origin_of(nodes, e);
   j["shape"] = to_string(e.shape);
   j["kind"] = to_string(e.kind);
-  j["arc"] = {{"support", to_string(e.support)}, {"nodes", e.nodes}};
+  if (e.node >= 0)
+    j["node"] = e.node;
+  else if (e.crossing_polygon >= 0)
+    j["crossing_polygon"] = e.crossing_polygon;
+  else
+    j["arc"] = {{"support", to_string(e.support)}, {"nodes", e.nodes}};
   nlohmann::ordered_json gens = nlohmann::ordered_json::array();
   for (const EventGenerator& g : e.generators) gens.push_back(generator_json(sk, g));
   j["generators"] = gens;
@@ -133,7 +146,10 @@ int run_events(const EventsOptions& o) {
                   << " arcs, " << ev.on_boundary << " on the receiver's boundary, " << ev.coincident << " coincident)"
                   << (ev.facing ? "" : ", not facing") << '\n';
         for (const ReceiverEvent& e : ev.events) {
-          std::cout << "  " << to_string(e.kind) << ' ' << to_string(e.support) << ' ' << to_string(e.shape) << " from "
+          std::string from = e.node >= 0               ? origin_of(nodes, e) + " node " + std::to_string(e.node)
+                             : e.crossing_polygon >= 0 ? "polygon " + std::to_string(e.crossing_polygon) + " crossing"
+                                                       : to_string(e.support);
+          std::cout << "  " << to_string(e.kind) << ' ' << from << ' ' << to_string(e.shape) << " from "
                     << doubles(e.ends[0].exact).dump() << " to " << doubles(e.ends[1].exact).dump();
           if (e.shape == EventShape::conic)
             std::cout << ", " << e.polyline.size() << "-vertex polyline within " << e.polyline_bound;
@@ -153,8 +169,11 @@ int run_events(const EventsOptions& o) {
       j["arcs"] = ev.arcs;
       j["on_boundary"] = ev.on_boundary;
       j["coincident"] = ev.coincident;
+      j["in_receiver_plane"] = ev.in_receiver_plane;
+      j["plane_nodes"] = ev.plane_nodes;
+      j["pieces"] = ev.pieces;
       nlohmann::ordered_json list = nlohmann::ordered_json::array();
-      for (const ReceiverEvent& e : ev.events) list.push_back(event_json(sk, e));
+      for (const ReceiverEvent& e : ev.events) list.push_back(event_json(sk, nodes, e));
       j["events"] = list;
       all.push_back(j);
     }

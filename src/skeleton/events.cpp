@@ -3,8 +3,8 @@
 #include "penumbra/skeleton/events.hpp"
 
 #include "penumbra/exact/polygon_2.hpp"
-#include "penumbra/scene/point_location.hpp"
 #include "penumbra/exact/predicates.hpp"
+#include "penumbra/scene/point_location.hpp"
 #include "penumbra/skeleton/skeleton_scene.hpp"
 #include "penumbra/view/element.hpp"
 #include "penumbra/view/visible_region.hpp"
@@ -13,6 +13,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 namespace penumbra {
@@ -98,7 +99,6 @@ std::optional<QuadraticPoint_3> hit(const QuadraticPoint_3& p, const QuadraticVe
   QuadraticNumber t = dot(n, lift(pl.o) - p) / nd;
   return p + t * d;
 }
-
 
 Real distance(const std::array<Real, 3>& a, const std::array<Real, 3>& b) {
   return std::hypot(a[0] - b[0], a[1] - b[1], a[2] - b[2]);
@@ -237,6 +237,11 @@ Rational dyadic(const QuadraticNumber& x, int bits, bool up) {
   return up ? at(k + 1) : at(k);
 }
 
+void add_tag(std::vector<Degeneracy>& tags, Degeneracy d) {
+  if (std::find(tags.begin(), tags.end(), d) == tags.end()) tags.push_back(d);
+  std::sort(tags.begin(), tags.end());
+}
+
 /// A chord's box in double, widened so that boxes of chords that meet exactly always overlap.
 struct Box2 {
   std::array<double, 3> lo{}, hi{};
@@ -295,8 +300,13 @@ struct EventFinder::State {
         for (int g : s.vertices()[static_cast<std::size_t>(v2)].faces) around.insert(g);
       partners[f] = around;
     }
+    crossing.resize(s.faces().size());
     for (const Contact& c : contacts) {
-      if (c.kind == ContactKind::crossing) continue;
+      if (c.kind == ContactKind::crossing) {
+        crossing[static_cast<std::size_t>(c.a)].push_back(c.b);
+        crossing[static_cast<std::size_t>(c.b)].push_back(c.a);
+        continue;
+      }
       partners[static_cast<std::size_t>(c.a)].insert(c.b);
       partners[static_cast<std::size_t>(c.b)].insert(c.a);
     }
@@ -329,57 +339,190 @@ struct EventFinder::State {
     bool grazes_source = std::any_of(g.begin(), g.end(), [](const EventGenerator& x) {
       return x.role == GeneratorRole::source && x.kind != EventGenerator::Kind::plane;
     });
-    return grazes_source && generators_between(a, g, source, receiver);
+    return grazes_source && generators_between(a, g, receiver);
   }
 
   /// Whether every generator of the arc's line lies between the receiver and the source along it:
   /// a generator beyond a thin source it grazes changes what is seen past the source, not the view
   /// of the source.
-  bool generators_between(const Arc& a, const std::vector<EventGenerator>& g, int source, int receiver) const {
-    std::optional<Rational> ts = hit_parameter(a.point, a.direction, plane_of(scene(), source)),
-                            tr = hit_parameter(a.point, a.direction, plane_of(scene(), receiver));
-    if (!ts || !tr) return false;
-    Rational lo = std::min(*ts, *tr), hi = std::max(*ts, *tr);
+  bool generators_between(const Arc& a, const std::vector<EventGenerator>& g, int receiver) const {
+    std::optional<Rational> tr = hit_parameter(a.point, a.direction, plane_of(scene(), receiver));
+    if (!tr) return false;
     const Vector_3& d = a.direction;
-    for (const EventGenerator& x : g) {
-      std::optional<Rational> t;
-      if (x.kind == EventGenerator::Kind::vertex) {
-        t = dot(sk.point(x.index) - a.point, d) / dot(d, d);
-      } else if (x.kind == EventGenerator::Kind::edge) {
-        const SkeletonEdge& e = sk.edges()[static_cast<std::size_t>(x.index)];
-        Vector_3 u = sk.point(e.v1) - sk.point(e.v0), du = cross(d, u);
-        if (du.is_zero()) continue; // the line holds the edge (tagged degenerate)
-        t = dot(cross(sk.point(e.v0) - a.point, u), du) / dot(du, du);
-      }
-      if (t && (*t < lo || *t > hi)) return false;
-    }
+    auto parameter = [&](const EventGenerator& x) -> std::optional<Rational> {
+      if (x.kind == EventGenerator::Kind::vertex) return dot(sk.point(x.index) - a.point, d) / dot(d, d);
+      if (x.kind == EventGenerator::Kind::plane) return std::nullopt;
+      const SkeletonEdge& e = sk.edges()[static_cast<std::size_t>(x.index)];
+      Vector_3 u = sk.point(e.v1) - sk.point(e.v0), du = cross(d, u);
+      if (du.is_zero()) return std::nullopt; // the line holds the edge (tagged degenerate)
+      return dot(cross(sk.point(e.v0) - a.point, u), du) / dot(du, du);
+    };
+    // The source's contact nearest the receiver
+    std::optional<Rational> ts;
+    for (const EventGenerator& x : g)
+      if (x.role == GeneratorRole::source)
+        if (std::optional<Rational> t = parameter(x); t && (!ts || abs(*t - *tr) < abs(*ts - *tr))) ts = t;
+    if (!ts) return false;
+    Rational lo = std::min(*ts, *tr), hi = std::max(*ts, *tr);
+    for (const EventGenerator& x : g)
+      if (std::optional<Rational> t = parameter(x); t && x.role == GeneratorRole::blocker && (*t < lo || *t > hi))
+        return false;
     return true;
   }
 
   std::vector<EventGenerator> generators_of(const Arc& a, int source) const {
+    std::vector<int> vertices = a.extra_vertices, edges = a.extra_edges, planes = a.extra_planes;
+    if (a.support.vertex >= 0) vertices.push_back(a.support.vertex);
+    for (int e : a.support.edges)
+      if (e >= 0) edges.push_back(e);
+    if (a.support.plane >= 0) planes.push_back(a.support.plane);
+    return generators_of(vertices, edges, planes, source);
+  }
+
+  /// Scene vertices, skeleton edges and planes (smallest-index faces) as generators, by role.
+  std::vector<EventGenerator> generators_of(const std::vector<int>& vertices, const std::vector<int>& edges,
+                                            const std::vector<int>& planes, int source) const {
     const Polygon& s = scene().polygons[static_cast<std::size_t>(source)];
-    auto vertex = [&](int v) {
+    std::set<EventGenerator> out;
+    for (int v : vertices) {
       bool on = std::find(s.vertices.begin(), s.vertices.end(), v) != s.vertices.end();
-      return EventGenerator{EventGenerator::Kind::vertex, v, on ? GeneratorRole::source : GeneratorRole::blocker};
-    };
-    auto edge = [&](int e) {
+      out.insert({EventGenerator::Kind::vertex, v, on ? GeneratorRole::source : GeneratorRole::blocker});
+    }
+    for (int e : edges) {
       const std::vector<int>& f = sk.edges()[static_cast<std::size_t>(e)].faces;
       bool on = std::binary_search(f.begin(), f.end(), source);
-      return EventGenerator{EventGenerator::Kind::edge, e, on ? GeneratorRole::source : GeneratorRole::blocker};
-    };
-    auto plane = [&](int f) {
+      out.insert({EventGenerator::Kind::edge, e, on ? GeneratorRole::source : GeneratorRole::blocker});
+    }
+    for (int f : planes) {
       bool on = plane_index[static_cast<std::size_t>(source)] == f;
-      return EventGenerator{EventGenerator::Kind::plane, f, on ? GeneratorRole::source : GeneratorRole::blocker};
-    };
-    std::set<EventGenerator> out;
-    if (a.support.vertex >= 0) out.insert(vertex(a.support.vertex));
-    for (int e : a.support.edges)
-      if (e >= 0) out.insert(edge(e));
-    if (a.support.plane >= 0) out.insert(plane(a.support.plane));
-    for (int v : a.extra_vertices) out.insert(vertex(v));
-    for (int e : a.extra_edges) out.insert(edge(e));
-    for (int f : a.extra_planes) out.insert(plane(f));
+      out.insert({EventGenerator::Kind::plane, f, on ? GeneratorRole::source : GeneratorRole::blocker});
+    }
     return {out.begin(), out.end()};
+  }
+
+  /// Events of lines lying in the receiver's plane (paper sec. 2.2's face-plane nodes): such a
+  /// node's line, through the source's boundary or landing on the source, changes the view of every
+  /// receiver point of its free segment beyond its other generators (seen from the source). The
+  /// receiver's points on it form a segment: the line clipped to the (convex) receiver.
+  void plane_node_events(int source, int receiver, ReceiverEvents& out) const {
+    const Polygon& r = scene().polygons[static_cast<std::size_t>(receiver)];
+    const Point_3& o = scene().vertices[static_cast<std::size_t>(r.vertices[0])];
+    for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
+      const Node& n = nodes.nodes()[i];
+      if (!n.is_rational()) continue;
+      Point_3 p{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()};
+      Vector_3 d{n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()};
+      if (sgn(dot(r.normal, d)) != 0 || sgn(dot(r.normal, p - o)) != 0) continue;
+      std::optional<std::pair<Rational, Rational>> span = plane_node_span(n, p, d, source, receiver);
+      if (!span) continue;
+      ReceiverEvent ev;
+      ev.node = static_cast<int>(i);
+      ev.shape = EventShape::segment;
+      std::vector<int> planes;
+      for (int f : n.faces) planes.push_back(plane_index[static_cast<std::size_t>(f)]);
+      ev.generators = generators_of(n.vertices, n.edges, planes, source);
+      ev.tags = n.tags;
+      add_tag(ev.tags, Degeneracy::coplanar_generators);
+      Point_3 a = p + span->first * d, b = p + span->second * d;
+      ev.ends[0] = EventEnd{lift(a), a, false, static_cast<int>(i), false};
+      ev.ends[1] = EventEnd{lift(b), b, false, static_cast<int>(i), false};
+      ev.polyline = {a, b};
+      ev.sample = p + ((span->first + span->second) / 2) * d;
+      out.events.push_back(std::move(ev));
+      ++out.plane_nodes;
+    }
+  }
+
+  /// Clip the line p + t d, lying in convex polygon f's plane, to f's closed region: narrows
+  /// [lo, hi] (nullopt: unbounded). False if the line misses the interior (or runs along an edge).
+  bool clip(int f, const Point_3& p, const Vector_3& d, std::optional<Rational>& lo,
+            std::optional<Rational>& hi) const {
+    const Polygon& r = scene().polygons[static_cast<std::size_t>(f)];
+    std::vector<Point_3> v = scene().points_of(r);
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      Vector_3 e = v[(k + 1) % v.size()] - v[k];
+      Rational a = dot(cross(e, p - v[k]), r.normal), b = dot(cross(e, d), r.normal); // inside: a + t b >= 0
+      if (sgn(b) == 0) {
+        if (sgn(a) <= 0) return false; // outside, or along the boundary
+        continue;
+      }
+      Rational t = -a / b;
+      if (sgn(b) > 0) {
+        if (!lo || t > *lo) lo = t;
+      } else if (!hi || t < *hi) {
+        hi = t;
+      }
+    }
+    return lo && hi && *lo < *hi;
+  }
+
+  /// Events where a blocker passes through the receiver (interpenetrating polygons, the contacts
+  /// of kind crossing): the segment they share bounds the part of the receiver behind the blocker.
+  void crossing_events(int source, int receiver, ReceiverEvents& out) const {
+    const Polygon& r = scene().polygons[static_cast<std::size_t>(receiver)];
+    for (int b : crossing[static_cast<std::size_t>(receiver)]) {
+      if (b == source || !convex(b)) continue;
+      const Polygon& bp = scene().polygons[static_cast<std::size_t>(b)];
+      Vector_3 d = cross(bp.normal, r.normal);
+      if (d.is_zero()) continue;
+      Rational h1 = dot(bp.normal, scene().vertices[static_cast<std::size_t>(bp.vertices[0])] - Point_3{}),
+               h2 = dot(r.normal, scene().vertices[static_cast<std::size_t>(r.vertices[0])] - Point_3{});
+      Point_3 p = Point_3{} + (1 / dot(d, d)) * (h1 * cross(r.normal, d) + h2 * cross(d, bp.normal));
+      std::optional<Rational> lo, hi;
+      if (!clip(receiver, p, d, lo, hi) || !clip(b, p, d, lo, hi)) continue;
+      ReceiverEvent ev;
+      ev.shape = EventShape::segment;
+      ev.generators = generators_of({}, {}, {plane_index[static_cast<std::size_t>(b)]}, source);
+      ev.tags = {Degeneracy::touching};
+      Point_3 x = p + *lo * d, y = p + *hi * d;
+      ev.ends[0] = EventEnd{lift(x), x, false, -1, false};
+      ev.ends[1] = EventEnd{lift(y), y, false, -1, false};
+      ev.polyline = {x, y};
+      ev.sample = p + ((*lo + *hi) / 2) * d;
+      ev.crossing_polygon = b;
+      out.events.push_back(std::move(ev));
+    }
+  }
+
+  /// The parameters on a node's line (in the receiver's plane) of the receiver points whose view
+  /// of the source it changes, if they span a segment that is not on the receiver's boundary.
+  std::optional<std::pair<Rational, Rational>> plane_node_span(const Node& n, const Point_3& p, const Vector_3& d,
+                                                               int source, int receiver) const {
+    const Polygon& s = scene().polygons[static_cast<std::size_t>(source)];
+    std::vector<Rational> at_source, blockers;
+    for (std::size_t k = 0; k < n.vertices.size(); ++k) {
+      bool on_s = std::find(s.vertices.begin(), s.vertices.end(), n.vertices[k]) != s.vertices.end();
+      (on_s ? at_source : blockers).push_back(n.vertex_t[k].rational_part());
+    }
+    for (std::size_t k = 0; k < n.edges.size(); ++k) {
+      const std::vector<int>& f = sk.edges()[static_cast<std::size_t>(n.edges[k])].faces;
+      (std::binary_search(f.begin(), f.end(), source) ? at_source : blockers).push_back(n.edge_t[k].rational_part());
+    }
+    bool in_source_plane = std::any_of(n.faces.begin(), n.faces.end(), [&](int f) {
+      return plane_index[static_cast<std::size_t>(f)] == plane_index[static_cast<std::size_t>(source)];
+    });
+    for (const NodeExtremity* x : {&n.lo, &n.hi})
+      if (x->t && x->polygon >= 0 && partners[static_cast<std::size_t>(source)].count(x->polygon) &&
+          polygon_contains(scene(), source, p + x->t->rational_part() * d))
+        at_source.push_back(x->t->rational_part());
+    if (at_source.empty() && !in_source_plane) return std::nullopt;
+    // The free segment, then the side of the blockers away from the source
+    std::optional<Rational> lo = n.lo.t ? std::optional<Rational>(n.lo.t->rational_part()) : std::nullopt,
+                            hi = n.hi.t ? std::optional<Rational>(n.hi.t->rational_part()) : std::nullopt;
+    if (!blockers.empty() && !at_source.empty()) {
+      Rational ts = at_source.front(), bmin = *std::min_element(blockers.begin(), blockers.end()),
+               bmax = *std::max_element(blockers.begin(), blockers.end());
+      if (ts >= bmax)
+        hi = bmin;
+      else if (ts <= bmin)
+        lo = bmax;
+      else
+        return std::nullopt; // blockers on both sides of the source: no point sees past all
+    }
+    // Clipped to the receiver
+    if (!clip(receiver, p, d, lo, hi)) return std::nullopt;
+    if (!lo || !hi || *lo >= *hi) return std::nullopt;
+    return std::make_pair(*lo, *hi);
   }
 
   /// Whether the arc's generators put its curve on the receiver's boundary or make it a point: a
@@ -417,19 +560,41 @@ struct EventFinder::State {
     return false;
   }
 
-  /// The kind of an event piece from the exact view at a point x of it: the visible area is
-  /// continuous, so a side seeing none of the source (or all of it) makes the area at x zero (or
-  /// full).
-  EventKind kind_at(int source, const Point_3& x) const {
-    VisibleRegion region = viewer.visible_region(Element::whole(scene(), source), x);
-    Vector_3 seen = region.vector_area_2x();
-    if (seen.is_zero()) return EventKind::umbra_boundary;
-    if (seen == scene().polygons[static_cast<std::size_t>(source)].normal) return EventKind::light_boundary;
+  /// The kind of an event piece from the one-sided limits of the source's view at a point x of
+  /// it, on the two sides w and -w of its curve (ExactViewer::limit_region: exact, no offset). The
+  /// visible area is continuous except across a blocker the receiver point touches (a box on the
+  /// floor, a polygon passing through the receiver), which the limits take into account.
+  EventKind kind_at(int source, int receiver, const Point_3& x, const Vector_3& w) const {
+    Element src = Element::whole(scene(), source);
+    const Vector_3& full = scene().polygons[static_cast<std::size_t>(source)].normal;
+    std::vector<int> on = polygons_containing(scene(), x);
+    bool touching = std::any_of(on.begin(), on.end(), [&](int f) { return f != receiver && f != source; });
+    std::array<Vector_3, 2> seen;
+    if (touching) { // the two limits differ: the blockers holding x hide one side only
+      seen = {viewer.limit_region(src, x, w).region.vector_area_2x(),
+              viewer.limit_region(src, x, -w).region.vector_area_2x()};
+    } else { // the view is continuous at x: both limits are the view from x
+      seen[0] = seen[1] = viewer.visible_region(src, x).vector_area_2x();
+    }
+    if (seen[0].is_zero() || seen[1].is_zero()) return EventKind::umbra_boundary;
+    if (seen[0] == full || seen[1] == full) return EventKind::light_boundary;
     return EventKind::penumbra_interior;
   }
 
+  /// The normal of e's curve at its sample, in the receiver's plane (exact, not unit).
+  static Vector_3 curve_normal(const ReceiverFrame& f, const Vector_3& n, const ReceiverEvent& e) {
+    if (e.shape == EventShape::segment) return cross(n, e.ends[1].rational - e.ends[0].rational);
+    Point_2 s = f.coordinates(e.sample);
+    const std::vector<Rational>& c = e.conic;
+    Rational ga = 2 * c[0] * s.x + c[1] * s.y + c[3], gb = c[1] * s.x + 2 * c[2] * s.y + c[4];
+    return (ga / dot(f.u, f.u)) * f.u + (gb / dot(f.v, f.v)) * f.v;
+  }
+
   /// The event of a pencil arc: the segment between its end nodes' points on the receiver.
-  bool pencil_curve(const Arc& a, const Plane& pl, ReceiverEvent& ev) const {
+  /// An arc's lines all land on the receiver, so the segment is inside it; where an end node's
+  /// point falls outside (the node finder missed the line crossing the receiver's edge) the
+  /// segment is clipped to the receiver and the clip counted.
+  bool pencil_curve(const Arc& a, const Plane& pl, int receiver, ReceiverEvent& ev, std::size_t& clipped) const {
     for (std::size_t k = 0; k < 2; ++k) {
       const Node& n = nodes.nodes()[static_cast<std::size_t>(a.nodes[k])];
       std::optional<QuadraticPoint_3> x = hit(n.point, n.direction, pl);
@@ -437,6 +602,19 @@ struct EventFinder::State {
       ev.ends[k] = EventEnd{*x, {x->x.rational_part(), x->y.rational_part(), x->z.rational_part()}, false, a.nodes[k]};
     }
     if (ev.ends[0].rational == ev.ends[1].rational) return false;
+    if (convex(receiver)) {
+      const Point_3 p = ev.ends[0].rational;
+      const Vector_3 d = ev.ends[1].rational - p;
+      std::optional<Rational> lo = Rational(0), hi = Rational(1);
+      if (!clip(receiver, p, d, lo, hi)) return false;
+      for (std::size_t k = 0; k < 2; ++k) {
+        const Rational& t = k == 0 ? *lo : *hi;
+        if (t == k) continue;
+        Point_3 x = p + t * d;
+        ev.ends[k] = EventEnd{lift(x), x, false, -1, false};
+        ++clipped;
+      }
+    }
     ev.shape = EventShape::segment;
     ev.polyline = {ev.ends[0].rational, ev.ends[1].rational};
     return true;
@@ -512,7 +690,7 @@ struct EventFinder::State {
   /// Each curve cut where another event's polyline crosses or touches it; each piece's kind from
   /// the exact view at a point of its interior on the curve.
   std::vector<ReceiverEvent> cut_at_crossings(const std::vector<ReceiverEvent>& events, const Plane& pl,
-                                              int source) const {
+                                              const ReceiverFrame& frame, int source, int receiver) const {
     std::vector<std::vector<Box2>> boxes;
     for (const ReceiverEvent& e : events) boxes.push_back(chord_boxes(e.polyline));
     std::vector<ReceiverEvent> out;
@@ -530,7 +708,9 @@ struct EventFinder::State {
           }
       }
       for (ReceiverEvent& piece : pieces_of(e, cuts, pl)) {
-        piece.kind = kind_at(source, piece.sample);
+        Vector_3 w = curve_normal(frame, pl.n, piece);
+        if (w.is_zero()) throw std::logic_error("events: a curve with no normal at its sample");
+        piece.kind = kind_at(source, receiver, piece.sample, w);
         out.push_back(std::move(piece));
       }
     }
@@ -554,7 +734,8 @@ struct EventFinder::State {
         p.ends[0] = k == 0 ? e.ends[0] : cut_end(a + at[k] * (b - a));
         p.ends[1] = k + 2 == at.size() ? e.ends[1] : cut_end(a + at[k + 1] * (b - a));
         p.polyline = {p.ends[0].rational, p.ends[1].rational};
-        p.sample = a + ((at[k] + at[k + 1]) / 2) * (b - a);
+        // A short rational strictly inside the piece: cheaper views than the midpoint's
+        p.sample = a + rational_between(QuadraticNumber(at[k], 0, 0), QuadraticNumber(at[k + 1], 0, 0)) * (b - a);
         out.push_back(std::move(p));
       }
       return out;
@@ -587,6 +768,15 @@ struct EventFinder::State {
     return out;
   }
 
+  bool convex(int f) const {
+    std::vector<Point_3> v = scene().points_of(scene().polygons[static_cast<std::size_t>(f)]);
+    const Vector_3& n = scene().polygons[static_cast<std::size_t>(f)].normal;
+    for (std::size_t k = 0; k < v.size(); ++k)
+      if (sgn(dot(cross(v[(k + 1) % v.size()] - v[k], v[(k + 2) % v.size()] - v[(k + 1) % v.size()]), n)) < 0)
+        return false;
+    return true;
+  }
+
   Regulus regulus_of(const ArcSupport& s) const {
     Regulus g;
     for (std::size_t k = 0; k < 3; ++k) {
@@ -603,6 +793,7 @@ struct EventFinder::State {
   LazyArcs lazy;
   std::vector<int> plane_index;
   std::vector<std::set<int>> partners;
+  std::vector<std::vector<int>> crossing; ///< per polygon, the polygons whose interior crosses its own
 };
 
 EventFinder::EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
@@ -630,10 +821,16 @@ bool facing(const Scene& scene, int a, int b) {
   return false;
 }
 
-bool same_curve(const ReceiverEvent& x, const ReceiverEvent& y) {
-  if (x.shape != y.shape || x.conic != y.conic) return false;
-  return (x.ends[0].exact == y.ends[0].exact && x.ends[1].exact == y.ends[1].exact) ||
-         (x.ends[0].exact == y.ends[1].exact && x.ends[1].exact == y.ends[0].exact);
+/// A curve's identity: its shape, conic and exact end points in either order.
+std::string curve_key(const ReceiverEvent& e) {
+  std::ostringstream a, b;
+  a << e.ends[0].exact;
+  b << e.ends[1].exact;
+  std::string x = a.str(), y = b.str();
+  if (y < x) std::swap(x, y);
+  std::string key = std::string(to_string(e.shape)) + " " + x + " " + y;
+  for (const Rational& c : e.conic) key += " " + to_string(c);
+  return key;
 }
 
 /// Two segments on one line sharing more than a point.
@@ -645,11 +842,6 @@ bool overlapping_segments(const ReceiverEvent& x, const ReceiverEvent& y) {
   Rational s0 = 0, s1 = dot(u, u), t0 = dot(c - a, u), t1 = dot(d - a, u);
   if (t0 > t1) std::swap(t0, t1);
   return std::min(s1, t1) > std::max(s0, t0);
-}
-
-void add_tag(std::vector<Degeneracy>& tags, Degeneracy d) {
-  if (std::find(tags.begin(), tags.end(), d) == tags.end()) tags.push_back(d);
-  std::sort(tags.begin(), tags.end());
 }
 
 } // namespace
@@ -682,7 +874,7 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance) 
       ev.tags = a.tags;
       std::optional<Point_3> sample = hit(a.point, a.direction, pl);
       bool ok = sample && (a.support.type == ArcType::EEE ? m->regulus_curve(a, pl, out.frame, tolerance, ev)
-                                                          : m->pencil_curve(a, pl, ev));
+                                                          : m->pencil_curve(a, pl, receiver, ev, out.clipped));
       if (!ok || a.nodes[0] == a.nodes[1]) {
         ++out.on_boundary;
         continue;
@@ -690,26 +882,35 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance) 
       ev.sample = *sample;
       out.events.push_back(std::move(ev));
     }
-  std::vector<ReceiverEvent> pieces = m->cut_at_crossings(out.events, pl, source);
+  if (m->convex(receiver)) {
+    m->plane_node_events(source, receiver, out);
+    m->crossing_events(source, receiver, out);
+  }
+  std::vector<ReceiverEvent> pieces = m->cut_at_crossings(out.events, pl, out.frame, source, receiver);
   out.pieces = pieces.size();
-  // Coincident curves: reported once, with every generator set.
+  // Coincident curves: reported once, with every generator set (keyed by their exact text)
   std::vector<ReceiverEvent> merged;
+  std::map<std::string, std::size_t> by_curve;
   for (ReceiverEvent& ev : pieces) {
-    auto same = std::find_if(merged.begin(), merged.end(), [&](const ReceiverEvent& x) { return same_curve(x, ev); });
-    if (same == merged.end()) {
+    auto [it, fresh] = by_curve.try_emplace(curve_key(ev), merged.size());
+    if (fresh) {
       merged.push_back(std::move(ev));
       continue;
     }
+    ReceiverEvent& same = merged[it->second];
     ++out.coincident;
-    same->coincident.emplace_back(ev.support, ev.nodes);
-    std::set<EventGenerator> g(same->generators.begin(), same->generators.end());
+    same.coincident.emplace_back(ev.support, ev.nodes);
+    std::set<EventGenerator> g(same.generators.begin(), same.generators.end());
     g.insert(ev.generators.begin(), ev.generators.end());
-    same->generators.assign(g.begin(), g.end());
-    add_tag(same->tags, Degeneracy::coincident_discontinuities);
+    same.generators.assign(g.begin(), g.end());
+    add_tag(same.tags, Degeneracy::coincident_discontinuities);
   }
+  std::vector<std::vector<Box2>> boxes;
+  for (const ReceiverEvent& e : merged) boxes.push_back(chord_boxes(e.polyline));
   for (std::size_t i = 0; i < merged.size(); ++i)
     for (std::size_t j = i + 1; j < merged.size(); ++j)
-      if (overlapping_segments(merged[i], merged[j])) {
+      if (boxes[i].size() == 1 && boxes[j].size() == 1 && boxes[i][0].meets(boxes[j][0]) &&
+          overlapping_segments(merged[i], merged[j])) {
         add_tag(merged[i].tags, Degeneracy::coincident_discontinuities);
         add_tag(merged[j].tags, Degeneracy::coincident_discontinuities);
       }

@@ -8,13 +8,13 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
-#include <thread>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <thread>
 #include <tuple>
 #include <unordered_map>
 
@@ -375,7 +375,8 @@ void Finder::find_enclosures() {
     for (int f : fs) m_enclosure_of[static_cast<std::size_t>(f)] = static_cast<int>(m_enclosure_faces.size());
     m_enclosure_faces.push_back(fs);
   }
-  for (std::size_t v = 0; v < m_s.vertices().size(); ++v) m_vertex_sides.push_back(sides_of(m_s.point(static_cast<int>(v))));
+  for (std::size_t v = 0; v < m_s.vertices().size(); ++v)
+    m_vertex_sides.push_back(sides_of(m_s.point(static_cast<int>(v))));
   for (const SkeletonEdge& e : m_s.edges()) m_edge_sides.push_back(sides_of_edge(m_s.point(e.v0), m_s.point(e.v1)));
 }
 
@@ -411,8 +412,11 @@ std::vector<signed char> Finder::sides_of_edge(const Point_3& p, const Point_3& 
 
 // The E4 loop's table of edge pairs: bits of rel[i * ne + j].
 enum PairRelation : std::uint8_t {
-  /// The edges share an end point: a quadruple holding both passes through it (a VEE node) or lies
-  /// in a plane (a face-plane node), found by the other loops.
+  /// The edges share an end point and lie in the plane of one of their faces: a quadruple holding
+  /// both passes through it (a VEE node) or lies in that plane (a face-plane node), found by the
+  /// other loops. Edges sharing an end point in no common face plane (objects touching at a
+  /// vertex, opposite edges at a pyramid's apex) are marked coplanar_lines instead: a line
+  /// meeting both at interior points lies in their plane, which no face-plane loop visits.
   shares_vertex = 1,
   /// The edge lines are coplanar (meeting off the segments, or parallel): a transversal meeting both
   /// at interior points lies in their plane, and is rational.
@@ -466,10 +470,22 @@ public:
       for (std::size_t j = i + 1; j < m_ne; ++j) {
         const SkeletonEdge &a = edges[i], &b = edges[j];
         if (a.v0 == b.v0 || a.v0 == b.v1 || a.v1 == b.v0 || a.v1 == b.v1)
-          mark_both(i, j, shares_vertex);
+          mark_both(i, j, in_a_face_plane(a, b) ? shares_vertex : coplanar_lines);
         else if (side(lines[i], lines[j]) == Sign::zero)
           mark_both(i, j, coplanar_lines);
       }
+  }
+
+  /// Whether some face of edge a or b has a plane holding both.
+  bool in_a_face_plane(const SkeletonEdge& a, const SkeletonEdge& b) const {
+    for (const SkeletonEdge* e : {&a, &b})
+      for (int f : e->faces) {
+        const SkeletonFace& face = m_s.faces()[static_cast<std::size_t>(f)];
+        bool all = true;
+        for (int v : {a.v0, a.v1, b.v0, b.v1}) all = all && sgn(dot(face.normal, m_s.point(v) - face.origin)) == 0;
+        if (all) return true;
+      }
+    return false;
   }
 
   /// The wedge of every edge with two faces.
@@ -577,8 +593,7 @@ void Finder::e4() {
     for (std::size_t j = i + 1; j < ne; ++j) {
       if (search.rel(i, j) & (shares_vertex | no_common_node)) continue;
       // A coplanar first pair is the quadruple's plane: both other edges must cross it strictly
-      const CoplanarPlane* first =
-          search.rel(i, j) & coplanar_lines ? &search.plane(i, j) : nullptr;
+      const CoplanarPlane* first = search.rel(i, j) & coplanar_lines ? &search.plane(i, j) : nullptr;
       if (first && !first->valid) continue;
       for (std::size_t k = j + 1; k < ne; ++k) {
         if ((search.rel(i, k) | search.rel(j, k)) & (shares_vertex | no_common_node)) continue;
@@ -714,8 +729,10 @@ void Finder::face_nodes() {
     std::vector<Point_3> pierce;
     for (const SkeletonEdge& e : edges) {
       // The filter first: both ends certainly on one side (or on the plane) cannot pierce it
-      int ca = certain_sign(dot(m_s.normal_iv(static_cast<int>(f)), m_s.point_iv(e.v0) - m_s.origin_iv(static_cast<int>(f)))),
-          cb = certain_sign(dot(m_s.normal_iv(static_cast<int>(f)), m_s.point_iv(e.v1) - m_s.origin_iv(static_cast<int>(f))));
+      int ca = certain_sign(
+              dot(m_s.normal_iv(static_cast<int>(f)), m_s.point_iv(e.v0) - m_s.origin_iv(static_cast<int>(f)))),
+          cb = certain_sign(
+              dot(m_s.normal_iv(static_cast<int>(f)), m_s.point_iv(e.v1) - m_s.origin_iv(static_cast<int>(f))));
       if (ca != uncertain && cb != uncertain && ca * cb >= 0) continue;
       const Point_3 &a = m_s.point(e.v0), &b = m_s.point(e.v1);
       Rational sa = dot(face.normal, a - face.origin), sb = dot(face.normal, b - face.origin);

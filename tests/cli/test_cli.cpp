@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <map>
+
 using namespace penumbra::test;
 
 TEST_CASE("help and version", "[cli]") {
@@ -66,4 +68,53 @@ TEST_CASE("check on the Cornell box", "[cli][cornell]") {
   CHECK(report["counts"]["polygons"] == 17);
   CHECK(report["degeneracies"]["touching"] == 9);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("events: the light's events on the Cornell box floor as JSON, and usage errors", "[cli][events]") {
+  std::string scene = source_path("scenes/cornell_box.obj");
+  RunResult r = run_cli("events " + scene + " --source 1 --receiver 0 --json");
+  REQUIRE(r.status == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["source"] == 1);
+  CHECK(j["receiver"] == 0);
+  CHECK(j["facing"] == true);
+  const double tolerance = j["polyline_tolerance"];
+  CHECK(tolerance > 0);
+  std::map<std::string, int> kinds;
+  int conics = 0;
+  for (const auto& e : j["events"]) {
+    ++kinds[e["kind"].get<std::string>()];
+    CHECK(e["ends"].size() == 2);
+    for (const auto& end : e["ends"]) {
+      CHECK(!end["exact"].get<std::string>().empty());
+      CHECK(end["at"][1] == 0.0); // on the floor's plane y = 0
+    }
+    CHECK(e["polyline_bound"].get<double>() <= tolerance);
+    if (e["shape"] == "conic") {
+      ++conics;
+      CHECK(e["conic"].size() == 6);
+      CHECK(e["polyline_vertices"].get<int>() >= 2);
+    }
+    CHECK(!e["generators"].empty());
+  }
+  CHECK(kinds["light_boundary"] > 0);
+  CHECK(kinds["umbra_boundary"] > 0);
+  CHECK(kinds["penumbra_interior"] > 0);
+  CHECK(conics > 0);
+  RunResult text = run_cli("events " + scene + " --source 1 --receiver 0");
+  CHECK(text.status == 0);
+  CHECK(text.out.find("source 1 -> receiver 0: ") == 0);
+
+  RunResult no_polygon = run_cli("events " + scene + " --source 99 --receiver 0");
+  CHECK(no_polygon.status == 2);
+  CHECK(no_polygon.err.find("no polygon numbered 99") != std::string::npos);
+  CHECK(run_cli("events " + scene + " --source 1 --receiver 1").status == 2);
+  for (const char* bad : {"0", "-1", "2", "nan"}) {
+    RunResult t = run_cli("events " + scene + " --source 1 --receiver 0 --polyline-tolerance " + bad);
+    INFO(bad);
+    CHECK(t.status == 2);
+    CHECK(t.err.find("--polyline-tolerance") != std::string::npos);
+  }
+  CHECK(run_cli("events " + scene + " --receiver 0").status == 2);
+  CHECK(run_cli("events /no/such/file.obj --source 1 --receiver 0").status == 2);
 }

@@ -10,10 +10,10 @@
 //     meeting all three, tested with coplanarity, not with the event's own construction).
 
 #include "penumbra/exact/polygon_2.hpp"
-#include "penumbra/scene/point_location.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/contacts.hpp"
+#include "penumbra/scene/point_location.hpp"
 #include "penumbra/skeleton/events.hpp"
 #include "penumbra/skeleton/skeleton_scene.hpp"
 #include "penumbra/view/element.hpp"
@@ -60,6 +60,14 @@ inline std::vector<std::string> view_key(const ExactViewer& viewer, int source, 
   return view_key(viewer.visible_region(source, p));
 }
 
+/// Whether x lies in the interior of polygon f (on its plane).
+inline bool strictly_inside(const Scene& scene, int f, const Point_3& x) {
+  const Polygon& p = scene.polygons[static_cast<std::size_t>(f)];
+  int axis = dominant_axis(p.normal);
+  std::vector<Point_2> ring;
+  for (int v : p.vertices) ring.push_back(project(scene.vertices[static_cast<std::size_t>(v)], axis, false));
+  return polygon_contains(scene, f, x) && bounded_side(ring, project(x, axis, false)) == BoundedSide::inside;
+}
 
 /// A dyadic rational close to x (x > 0): 2^floor(log2 x).
 inline Rational dyadic_below(double x) {
@@ -91,7 +99,7 @@ inline bool on_regulus(const std::array<Point_3, 3>& p, const std::array<Vector_
 
 struct SideResult {
   std::size_t checked = 0, skipped = 0;
-  std::size_t grazing_unchanged = 0; ///< grazing events (a face seen edge-on) with the same view on both sides
+  std::size_t degenerate_unchanged = 0; ///< degenerate events with the same view on both sides
   std::vector<std::string> failures;
 };
 
@@ -101,6 +109,7 @@ inline SideResult check_sides(const EventSetup& s, const ReceiverEvents& events)
   const Polygon& r = s.scene.polygons[static_cast<std::size_t>(events.receiver)];
   const Vector_3& full = s.scene.polygons[static_cast<std::size_t>(events.source)].normal;
   double diam = polygon_diameter(s.scene, events.receiver);
+  const double source_area = s.scene.polygons[static_cast<std::size_t>(events.source)].area;
   for (const ReceiverEvent& e : events.events) {
     Vector_3 w = curve_normal(events.frame, r.normal, e);
     if (w.is_zero()) {
@@ -116,19 +125,33 @@ inline SideResult check_sides(const EventSetup& s, const ReceiverEvents& events)
     ++out.checked;
     VisibleRegion a = s.viewer->visible_region(events.source, plus), b = s.viewer->visible_region(events.source, minus);
     std::string where = to_string(e.support) + " at " + to_string(e.sample);
-    // Lines in a blocker's plane (Fv and FE events, or tagged grazing): the face seen edge-on shrinks to nothing on the
-    // event from both sides, so the view may not change and a light boundary is only a limit
-    bool grazing = e.support.type == ArcType::Fv || e.support.type == ArcType::FE ||
-                   std::find(e.tags.begin(), e.tags.end(), Degeneracy::grazing) != e.tags.end();
-    if (grazing && view_key(a) == view_key(b)) {
-      ++out.grazing_unchanged;
+    // A degenerate event may change nothing: lines in a blocker's plane (Fv and FE events) see a
+    // face edge-on that shrinks to nothing from both sides; a tagged coincidence (a blocker's vertex
+    // on the source's edge, an edge along another) can leave the same generators on both sides.
+    // Untagged arcs of other types must change the view.
+    bool degenerate = e.support.type == ArcType::Fv || e.support.type == ArcType::FE || !e.tags.empty();
+    if (degenerate && view_key(a) == view_key(b)) {
+      ++out.degenerate_unchanged;
       continue;
     }
     if (view_key(a) == view_key(b)) out.failures.push_back("the same view on both sides of " + where);
-    if (e.kind == EventKind::light_boundary && !grazing && a.vector_area_2x() != full && b.vector_area_2x() != full)
-      out.failures.push_back("no side of the light boundary " + where + " sees the whole source");
-    if (e.kind == EventKind::umbra_boundary && !a.vector_area_2x().is_zero() && !b.vector_area_2x().is_zero())
-      out.failures.push_back("no side of the umbra boundary " + where + " is in the umbra");
+    // The kind is a one-sided limit: on one side the hidden area (umbra boundary) or the visible
+    // one's deficit (light boundary) is zero, or shrinks with the offset (by at least 16 when the
+    // offset shrinks by 256, as a degenerate sliver's does: linearly)
+    if (e.kind == EventKind::penumbra_interior) continue;
+    Vector_3 tiny = dyadic_below(1.0 / 256) * step;
+    VisibleRegion a2 = s.viewer->visible_region(events.source, e.sample + tiny),
+                  b2 = s.viewer->visible_region(events.source, e.sample + (-tiny));
+    auto measure = [&](const VisibleRegion& x) {
+      return e.kind == EventKind::umbra_boundary ? (x.vector_area_2x().is_zero() ? 0.0 : x.area())
+                                                 : (x.vector_area_2x() == full ? 0.0 : source_area - x.area());
+    };
+    auto limit_zero = [&](const VisibleRegion& far, const VisibleRegion& near) {
+      return measure(near) == 0 || measure(near) * 16 <= measure(far);
+    };
+    if (!limit_zero(a, a2) && !limit_zero(b, b2))
+      out.failures.push_back(std::string("neither side of the ") + std::string(to_string(e.kind)) + " " + where +
+                             " tends to " + (e.kind == EventKind::umbra_boundary ? "the umbra" : "the whole source"));
   }
   return out;
 }
@@ -155,9 +178,6 @@ inline double distance_2d(const Point_2& a, const Point_2& b, const Point_2& x) 
 
 struct AwayResult {
   std::size_t checked = 0, separated = 0;
-  /// The receiver's plane cuts the source: the events of lines lying in that plane (through a
-  /// vertex of the receiver's neighbours) are not produced yet, so the check is not made
-  bool receiver_plane_cuts_source = false;
   std::vector<std::string> failures;
 };
 
@@ -167,15 +187,6 @@ inline AwayResult check_away(const EventSetup& s, const ReceiverEvents& events, 
   AwayResult out;
   const Polygon& r = s.scene.polygons[static_cast<std::size_t>(events.receiver)];
   std::vector<Point_3> v = s.scene.points_of(r);
-  int sides = 0;
-  for (int k : s.scene.polygons[static_cast<std::size_t>(events.source)].vertices)
-    sides |= sgn(dot(r.normal, s.scene.vertices[static_cast<std::size_t>(k)] - v[0])) > 0 ? 1 : 0;
-  for (int k : s.scene.polygons[static_cast<std::size_t>(events.source)].vertices)
-    sides |= sgn(dot(r.normal, s.scene.vertices[static_cast<std::size_t>(k)] - v[0])) < 0 ? 2 : 0;
-  if (sides == 3) {
-    out.receiver_plane_cuts_source = true;
-    return out;
-  }
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> coord(1, 1023);
   // Frame coordinates of every event's polyline
@@ -203,7 +214,7 @@ inline AwayResult check_away(const EventSetup& s, const ReceiverEvents& events, 
     da.canonicalize();
     db.canonicalize();
     Point_3 q2 = q + da * (v[t] - v[0]) + db * (v[t + 1] - v[0]);
-    if (!polygon_contains(s.scene, events.receiver, q2)) continue;
+    if (a + b == 1 || !strictly_inside(s.scene, events.receiver, q2)) continue; // a boundary's view is a limit
     Point_2 a2 = events.frame.coordinates(q), b2 = events.frame.coordinates(q2);
     bool separated = false;
     for (const auto& c : curves)

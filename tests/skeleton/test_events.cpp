@@ -14,6 +14,7 @@
 #include <map>
 #include <numeric>
 #include <random>
+#include <set>
 #include <sstream>
 
 namespace penumbra {
@@ -187,8 +188,11 @@ TEST_CASE("events: a triangle over two skew bars casts conic events with exact p
 
 TEST_CASE("events: on the corpus, views change across every event and nowhere else", "[skeleton][events]") {
   int scenes = 0;
-  std::size_t events = 0, sides = 0, away = 0;
-  for (const std::filesystem::path& file : test::corpus_obj_files()) {
+  std::size_t events = 0, sides = 0, away = 0, unchanged = 0;
+  // Under the sanitizers every fourth scene of at most 20 polygons (minutes otherwise)
+  const std::vector<std::filesystem::path> files = test::corpus_obj_files();
+  for (std::size_t i = 0; i < files.size(); i += test::sanitized_build ? 4 : 1) {
+    const std::filesystem::path& file = files[i];
     LoadResult loaded = load_scene_file(file);
     if (!loaded.scene || loaded.scene->polygons.size() > (test::sanitized_build ? 20u : 70u)) continue;
     const Scene& scene = *loaded.scene;
@@ -208,16 +212,84 @@ TEST_CASE("events: on the corpus, views change across every event and nowhere el
         event_checks::SideResult side = event_checks::check_sides(setup, ev);
         for (const std::string& f : side.failures) FAIL_CHECK(f);
         sides += side.checked;
+        unchanged += side.degenerate_unchanged;
         event_checks::AwayResult a =
             event_checks::check_away(setup, ev, test::sanitized_build ? 4 : 16, static_cast<unsigned>(s * 1000 + r));
         for (const std::string& f : a.failures) FAIL_CHECK(f);
         away += a.checked;
       }
   }
-  INFO(scenes << " scenes, " << events << " events, " << sides << " side checks, " << away << " pairs away");
-  CHECK(scenes >= 20);
-  CHECK(sides > 100);
-  CHECK(away > 100);
+  INFO(scenes << " scenes, " << events << " events, " << sides << " side checks (" << unchanged
+              << " degenerate with the same view on both sides), " << away << " pairs away");
+  CHECK(unchanged * 10 < sides);
+  CHECK(scenes >= (test::sanitized_build ? 5 : 20));
+  CHECK(sides > (test::sanitized_build ? 20u : 100u));
+  CHECK(away > (test::sanitized_build ? 20u : 100u));
+}
+
+} // namespace
+} // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// An event as geometry alone: kind, shape and its two exact end points in order.
+std::string curve_text(const ReceiverEvent& e) {
+  std::ostringstream a, b;
+  a << e.ends[0].exact;
+  b << e.ends[1].exact;
+  std::string x = a.str(), y = b.str();
+  if (y < x) std::swap(x, y);
+  std::string conic;
+  for (const Rational& c : e.conic) conic += " " + to_string(c);
+  return std::string(to_string(e.kind)) + " " + std::string(to_string(e.shape)) + conic + " " + x + " " + y;
+}
+
+TEST_CASE("events: the curves on a receiver do not depend on the order of the faces", "[skeleton][events]") {
+  std::mt19937 rng(2026);
+  int scenes = 0;
+  std::size_t compared = 0;
+  // Under the sanitizers every fourth scene of at most 20 polygons (minutes otherwise)
+  const std::vector<std::filesystem::path> files = test::corpus_obj_files();
+  for (std::size_t i = 0; i < files.size(); i += test::sanitized_build ? 4 : 1) {
+    const std::filesystem::path& file = files[i];
+    LoadResult loaded = load_scene_file(file);
+    if (!loaded.scene || loaded.scene->polygons.size() > (test::sanitized_build ? 20u : 70u)) continue;
+    const Scene& scene = *loaded.scene;
+    if (scene.emitters().empty()) continue;
+    const int n = static_cast<int>(scene.polygons.size());
+    std::vector<int> order(static_cast<std::size_t>(n)); // polygon k of the shuffled scene is polygon order[k]
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), rng);
+    std::vector<int> where(static_cast<std::size_t>(n));
+    Scene shuffled = scene;
+    for (int k = 0; k < n; ++k) {
+      shuffled.polygons[static_cast<std::size_t>(k)] =
+          scene.polygons[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
+      shuffled.polygons[static_cast<std::size_t>(k)].number = k;
+      shuffled.polygons[static_cast<std::size_t>(k)].part = 0;
+      where[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])] = k;
+    }
+    EventSetup original(scene), moved(shuffled);
+    ++scenes;
+    INFO(file.filename().string());
+    for (int s : scene.emitters())
+      for (int r = 0; r < n; ++r) {
+        if (r == s) continue;
+        ReceiverEvents a = original.finder->between(s, r, 1e-6 * polygon_diameter(scene, r));
+        ReceiverEvents b = moved.finder->between(where[static_cast<std::size_t>(s)], where[static_cast<std::size_t>(r)],
+                                                 1e-6 * polygon_diameter(scene, r));
+        std::multiset<std::string> x, y;
+        for (const ReceiverEvent& e : a.events) x.insert(curve_text(e));
+        for (const ReceiverEvent& e : b.events) y.insert(curve_text(e));
+        INFO("source " << s << ", receiver " << r);
+        CHECK(x == y);
+        compared += x.size();
+      }
+  }
+  INFO(scenes << " scenes, " << compared << " events compared");
+  CHECK(scenes >= (test::sanitized_build ? 5 : 20));
+  CHECK(compared > (test::sanitized_build ? 50u : 500u));
 }
 
 } // namespace

@@ -26,15 +26,16 @@ namespace penumbra {
 
 class ExactViewer;
 
-/// What an event bounds, by the exact view of the source from a point of it: the visible area is
-/// continuous, so it is zero on an umbra's edge and full on the penumbra's outer edge. A hard edge,
-/// lit on one side and dark on the other, is an umbra boundary. Degenerate: on lines in a
-/// blocker's plane (Fv and FE events) the face seen edge-on hides nothing at the point itself, so
-/// such an event in a penumbra can be a light boundary of zero width.
+/// What an event bounds, by the one-sided limits of the source's view on its two sides (exact
+/// areas, ExactViewer::limit_region): a side seeing none of the source makes it an umbra boundary
+/// (a hard edge, lit on one side and dark on the other, is one), else a side seeing all of it a
+/// light boundary. Degenerate: on lines in a blocker's plane (Fv and FE events) the face seen
+/// edge-on shrinks to nothing from both sides, so such an event inside a penumbra can be a light
+/// boundary of zero width.
 enum class EventKind : std::uint8_t {
-  umbra_boundary,   ///< the source is hidden from the event's points: the umbra's edge
-  light_boundary,   ///< all of it is visible from them: the outer edge of the penumbra
-  penumbra_interior ///< part of it is visible
+  umbra_boundary,   ///< one side sees none of the source: the umbra's edge
+  light_boundary,   ///< one side sees all of it, the other part: the outer edge of the penumbra
+  penumbra_interior ///< both sides see part of it
 };
 std::string_view to_string(EventKind k);
 
@@ -72,7 +73,7 @@ struct EventEnd {
   /// parameter nearest the E4 line's on the first edge, rounded towards the event's interior,
   /// with the fewest bits (8 or more) that put it within the polyline tolerance of the exact end.
   bool rounded = false;
-  int node = -1; ///< the skeleton node whose line ends the event there; -1 at a crossing
+  int node = -1; ///< the skeleton node whose line ends the event there; -1 at a crossing or a clip
   /// Another event crosses or ends on this one here, and the piece's kind may change: a segment
   /// is cut at the exact crossing point; a conic at the polyline vertex nearest it (exactly on
   /// the conic, within one polyline piece of the crossing).
@@ -83,8 +84,15 @@ struct EventEnd {
 /// other events cross it (the view of the source changes combinatorially only there, so one kind
 /// holds along the piece).
 struct ReceiverEvent {
-  ArcSupport support;         ///< the arc's swath: its type and generators
+  ArcSupport support;         ///< the arc's swath: its type and generators (unset for a node's event)
   std::array<int, 2> nodes{}; ///< the arc's end nodes
+  /// Not an arc but a node whose line lies in the receiver's plane (through a vertex the receiver
+  /// shares with its blockers, or where the receiver's plane meets the source's): the receiver's
+  /// points of its free segment, a segment. -1 for an arc's event.
+  int node = -1;
+  /// Not an arc but the segment where this polygon passes through the receiver (interpenetrating
+  /// polygons, scene/contacts.hpp's crossing): the edge of the part it hides. -1 otherwise.
+  int crossing_polygon = -1;
   EventShape shape = EventShape::segment;
   EventKind kind = EventKind::penumbra_interior;
   std::vector<EventGenerator> generators; ///< the support's and the arc's extra contacts, sorted
@@ -114,8 +122,13 @@ struct ReceiverEvents {
   /// dropped: every line meets a generator lying in the receiver's plane whose polygons all lie
   /// in that plane (coplanar polygons do not hide the receiver's points: the view does not change)
   std::size_t in_receiver_plane = 0;
-  std::size_t pieces = 0; ///< events after cutting the curves where others cross them
-  bool facing = false;    ///< some point of each is strictly in front of the other
+  /// Segment ends moved onto the receiver's boundary: an arc's end node fell outside it, so the
+  /// node finder missed the line through the receiver's edge (degenerate lattice scenes; counted
+  /// so that it is seen, skeleton --check's gaps list most such scenes)
+  std::size_t clipped = 0;
+  std::size_t plane_nodes = 0; ///< events of nodes lying in the receiver's plane (convex receivers)
+  std::size_t pieces = 0;      ///< events after cutting the curves where others cross them
+  bool facing = false;         ///< some point of each is strictly in front of the other
 };
 
 /// Events between polygons of one scene, with the lazy arcs shared between requests.
