@@ -99,6 +99,9 @@ nlohmann::ordered_json event_json(const SkeletonScene& sk, const SkeletonNodes& 
     j["conic"] = c;
   }
   j["polyline_vertices"] = e.polyline.size();
+  nlohmann::ordered_json line = nlohmann::ordered_json::array();
+  for (const Point_3& x : e.polyline) line.push_back(doubles(x));
+  j["polyline"] = line;
   j["polyline_bound"] = e.polyline_bound;
   if (!e.coincident.empty()) {
     nlohmann::ordered_json c = nlohmann::ordered_json::array();
@@ -166,11 +169,15 @@ int run_events(const EventsOptions& o) {
                     {"u", exact_text(Point_3{} + ev.frame.u)},
                     {"v", exact_text(Point_3{} + ev.frame.v)}};
       j["polyline_tolerance"] = tolerance;
+      nlohmann::ordered_json outline = nlohmann::ordered_json::array();
+      for (const Point_3& x : scene.points_of(scene.polygons[static_cast<std::size_t>(r)])) outline.push_back(doubles(x));
+      j["receiver_outline"] = outline;
       j["arcs"] = ev.arcs;
       j["on_boundary"] = ev.on_boundary;
       j["coincident"] = ev.coincident;
       j["in_receiver_plane"] = ev.in_receiver_plane;
       j["plane_nodes"] = ev.plane_nodes;
+      j["clipped"] = ev.clipped;
       j["pieces"] = ev.pieces;
       nlohmann::ordered_json list = nlohmann::ordered_json::array();
       for (const ReceiverEvent& e : ev.events) list.push_back(event_json(sk, nodes, e));
