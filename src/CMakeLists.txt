@@ -42,7 +42,7 @@ penumbra_module(skeleton
           skeleton/node_finder.cpp skeleton/arcs.cpp skeleton/point_view.cpp skeleton/check.cpp skeleton/pairs.cpp skeleton/events.cpp
   DEPS penumbra_exact penumbra_scene penumbra_view)
 penumbra_module(view
-  SOURCES view/box_tree.cpp view/visible_region.cpp view/shaft.cpp view/double_view.cpp
+  SOURCES view/box_tree.cpp view/visible_region.cpp view/shaft.cpp view/double_view.cpp view/split_view.cpp
   DEPS penumbra_exact penumbra_scene)
 
 penumbra_module(formfactor

@@ -8,6 +8,7 @@
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/scene/load.hpp"
 #include "penumbra/view/shaft.hpp"
+#include "penumbra/view/split_view.hpp"
 #include "penumbra/view/visible_region.hpp"
 
 #include "support/build_kind.hpp"
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <iostream>
 #include <random>
+#include <sstream>
 
 using namespace penumbra;
 using namespace penumbra::test;
@@ -69,6 +71,17 @@ std::vector<Element> subdivided(const Scene& s, int polygon) {
   return out;
 }
 
+/// A triangle element cut in four at its edges' midpoints, counter-clockwise like it.
+std::vector<Element> quarters(const Element& t) {
+  Rational half(1, 2);
+  const Point_3 &a = t.points[0], &b = t.points[1], &c = t.points[2];
+  Point_3 ab = a + half * (b - a), bc = b + half * (c - b), ca = c + half * (a - c);
+  std::vector<Element> out;
+  for (std::vector<Point_3> q : {std::vector<Point_3>{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}})
+    out.push_back(Element{t.polygon, std::move(q)});
+  return out;
+}
+
 /// Fan triangles of a convex polygon.
 std::vector<std::array<Point_3, 3>> fan(const std::vector<Point_3>& pts) {
   std::vector<std::array<Point_3, 3>> out;
@@ -87,7 +100,8 @@ std::vector<Scene> corpus_scenes() {
 
 } // namespace
 
-TEST_CASE("blocker lists are complete: no polygon outside a list crosses a sampled open segment", "[view][update][prop]") {
+TEST_CASE("blocker lists are complete: no polygon outside a list crosses a sampled open segment",
+          "[view][update][prop]") {
   std::mt19937 rng(5);
   int segments = 0, listed = 0, empty_lists = 0;
   for (const Scene& s : corpus_scenes()) {
@@ -97,7 +111,8 @@ TEST_CASE("blocker lists are complete: no polygon outside a list crosses a sampl
     for (const Polygon& p : s.polygons) tris.push_back(fan(s.points_of(p)));
     int pairs = sanitized_build ? 4 : 24;
     for (int k = 0; k < pairs; ++k) {
-      int a = std::uniform_int_distribution<int>(0, np - 1)(rng), b = std::uniform_int_distribution<int>(0, np - 1)(rng);
+      int a = std::uniform_int_distribution<int>(0, np - 1)(rng),
+          b = std::uniform_int_distribution<int>(0, np - 1)(rng);
       if (a == b) continue;
       // Whole polygons, or a triangle of each one's subdivision
       std::vector<Element> as = subdivided(s, a), bs = subdivided(s, b);
@@ -107,13 +122,15 @@ TEST_CASE("blocker lists are complete: no polygon outside a list crosses a sampl
       listed += static_cast<int>(list.size());
       empty_lists += list.empty();
       for (int t = 0; t < 12; ++t) {
-        Point_3 x = random_point(ea.points, rng, t % 4 == 3 ? 1 : 0), y = random_point(eb.points, rng, t % 5 == 4 ? 2 : 0);
+        Point_3 x = random_point(ea.points, rng, t % 4 == 3 ? 1 : 0),
+                y = random_point(eb.points, rng, t % 5 == 4 ? 2 : 0);
         ++segments;
         for (int c = 0; c < np; ++c) {
           if (std::binary_search(list.begin(), list.end(), c)) continue;
           for (const auto& tri : tris[static_cast<std::size_t>(c)]) {
             std::optional<bool> hit = segment_hits_triangle(x, y, tri);
-            INFO("polygons " << a << " -> " << b << ", unlisted " << c << ", x " << to_string(x) << ", y " << to_string(y));
+            INFO("polygons " << a << " -> " << b << ", unlisted " << c << ", x " << to_string(x) << ", y "
+                             << to_string(y));
             CHECK(hit != std::optional<bool>(true));
           }
         }
@@ -130,7 +147,8 @@ TEST_CASE("blocker lists leave out polygons that touch the shaft at its ends onl
   Scene s = load_scene(source_path("scenes/cornell_box.obj"));
   ShaftCuller shafts(s);
   int light = s.emitters().at(0);
-  const Point_3& on_light = s.vertices[static_cast<std::size_t>(s.polygons[static_cast<std::size_t>(light)].vertices[0])];
+  const Point_3& on_light =
+      s.vertices[static_cast<std::size_t>(s.polygons[static_cast<std::size_t>(light)].vertices[0])];
   auto in_light_plane = [&](int c) {
     for (const Point_3& v : s.points_of(s.polygons[static_cast<std::size_t>(c)]))
       if (sgn(dot(s.polygons[static_cast<std::size_t>(light)].normal, v - on_light)) != 0) return false;
@@ -143,7 +161,8 @@ TEST_CASE("blocker lists leave out polygons that touch the shaft at its ends onl
       INFO("receiver " << i << " lists " << c);
       CHECK_FALSE(in_light_plane(c)); // the ceiling around the flush light
       // the floor's list: the blocks only (the walls meet it at its edges, outside the shaft)
-      const std::string& object = s.objects[static_cast<std::size_t>(s.polygons[static_cast<std::size_t>(c)].object)].name;
+      const std::string& object =
+          s.objects[static_cast<std::size_t>(s.polygons[static_cast<std::size_t>(c)].object)].name;
       if (i == 0) CHECK(object.find("block") != std::string::npos);
       if (i == 0) ++blocks;
     }
@@ -155,7 +174,8 @@ TEST_CASE("blocker lists leave out polygons that touch the shaft at its ends onl
   CHECK(list.empty());
 }
 
-TEST_CASE("views from complete blocker lists equal the Boolean reference over the whole scene", "[view][update][prop]") {
+TEST_CASE("views from complete blocker lists equal the Boolean reference over the whole scene",
+          "[view][update][prop]") {
   std::mt19937 rng(11);
   int compared = 0, occluded = 0, elements = 0;
   for (const Scene& s : corpus_scenes()) {
@@ -164,7 +184,8 @@ TEST_CASE("views from complete blocker lists equal the Boolean reference over th
     int np = static_cast<int>(s.polygons.size());
     int links = sanitized_build ? 3 : 16;
     for (int k = 0; k < links; ++k) {
-      int src = std::uniform_int_distribution<int>(0, np - 1)(rng), rcv = std::uniform_int_distribution<int>(0, np - 1)(rng);
+      int src = std::uniform_int_distribution<int>(0, np - 1)(rng),
+          rcv = std::uniform_int_distribution<int>(0, np - 1)(rng);
       if (src == rcv) continue;
       std::vector<Element> pieces = subdivided(s, src);
       Element source = k % 2 ? Element::whole(s, src) : pieces[rng() % pieces.size()];
@@ -175,7 +196,8 @@ TEST_CASE("views from complete blocker lists equal the Boolean reference over th
         Point_3 p = random_point(receiver.points, rng, t % 3);
         VisibleRegion fast = viewer.visible_region(source, p, list), ref = viewer.visible_region(source, p);
         INFO("source " << src << " receiver " << rcv << " at " << to_string(p) << "\nupdate:\n"
-                       << describe(fast) << "reference:\n" << describe(ref));
+                       << describe(fast) << "reference:\n"
+                       << describe(ref));
         CHECK(fast.is_valid(&std::cerr));
         CHECK(same_region(fast, ref));
         ++compared;
@@ -215,7 +237,8 @@ TEST_CASE("element views add up: the subdivision's views cover the polygon's vie
   CHECK(checked > (sanitized_build ? 5 : 20)); // fewer points under the sanitizers
 }
 
-TEST_CASE("the update method: any receiver polygon holding the point gives the same view and form factor", "[view][update][formfactor]") {
+TEST_CASE("the update method: any receiver polygon holding the point gives the same view and form factor",
+          "[view][update][formfactor]") {
   std::mt19937 rng(17);
   int shared = 0, compared = 0;
   for (const Scene& s : corpus_scenes()) {
@@ -303,6 +326,69 @@ TEST_CASE("penumbra ff --method update: the exact method's value and the blocker
   CHECK(ju.contains("blocker_list"));
   CHECK(std::abs(ju["ff"].get<double>() - je["ff"].get<double>()) <= 1e-12);
   CHECK(ju["blockers"] == je["blockers"]);
-  RunResult bad = run_cli("ff " + shell_quote(scene) + " --source 5 --at 100,0,100 --normal 0,1,0 --method update --precision mpfr:128");
+  RunResult bad = run_cli("ff " + shell_quote(scene) +
+                          " --source 5 --at 100,0,100 --normal 0,1,0 --method update --precision mpfr:128");
   CHECK(bad.status == 2);
+}
+
+TEST_CASE("source refinement: a view split among the source's children is each child's own view",
+          "[view][update][split]") {
+  // Paper sec. 5.3, Fig. 17: the children's views are the parent's clipped to them, with no new
+  // visibility; the exact viewer computing each child's view from scratch is the reference.
+  std::mt19937 rng(29);
+  int compared = 0, occluded = 0, same_shape = 0, bridges = 0;
+  for (const Scene& s : corpus_scenes()) {
+    ExactViewer viewer(s);
+    for (int src : s.emitters()) {
+      const std::vector<Element> children = subdivided(s, src);
+      if (children.empty()) continue;
+      for (std::size_t r = 0; r < s.polygons.size(); r += (sanitized_build ? 5 : 1)) {
+        if (static_cast<int>(r) == src) continue;
+        std::vector<Point_3> pts = s.points_of(s.polygons[r]);
+        Point_3 p = random_point(pts, rng, static_cast<int>(r % 3));
+        for (const auto& [parent, parts] :
+             {std::pair{Element::whole(s, src), children}, std::pair{children.front(), quarters(children.front())}}) {
+          VisibleRegion whole = viewer.visible_region(parent, p);
+          std::vector<VisibleRegion> pieces = split_view(s, whole, parts);
+          REQUIRE(pieces.size() == parts.size());
+          Vector_3 sum{0, 0, 0};
+          for (std::size_t k = 0; k < parts.size(); ++k) {
+            VisibleRegion direct = viewer.visible_region(parts[k], p);
+            INFO("source " << src << " part " << k << " from " << to_string(p) << "\nsplit:\n"
+                           << describe(pieces[k]) << "direct:\n"
+                           << describe(direct));
+            std::ostringstream why;
+            CHECK(pieces[k].is_valid(&why));
+            CHECK(pieces[k].vector_area_2x() == direct.vector_area_2x());
+            const Vector_3& n = s.polygons[r].normal;
+            const Point_3& on_source = parent.points.front();
+            const Vector_3& sn = s.polygons[static_cast<std::size_t>(src)].normal;
+            double a = contour_form_factor(Region3{on_source, sn, pieces[k].point_loops()}, p, n).value,
+                   b = contour_form_factor(Region3{on_source, sn, direct.point_loops()}, p, n).value;
+            CHECK(std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)));
+            // The same vertices and kinds, unless a degenerate vertex (a blocker's vertex exactly on
+            // a child's side) is kept on the straight side by one and dropped or doubled by the
+            // other, or the clip joins two parts of the child's view by a zero-width bridge along
+            // its side (one loop where the reference has two: the same area and contour sum)
+            bool same = canonical(pieces[k]) == canonical(direct);
+            bool bridged = pieces[k].loops.size() < direct.loops.size();
+            same_shape += same;
+            bridges += bridged;
+            if (!same && !bridged)
+              CHECK((pieces[k].kind_counts()[static_cast<std::size_t>(RegionVertexKind::degenerate)] > 0 ||
+                     direct.kind_counts()[static_cast<std::size_t>(RegionVertexKind::degenerate)] > 0));
+            sum = sum + pieces[k].vector_area_2x();
+            ++compared;
+            occluded += !direct.unoccluded;
+          }
+          CHECK(sum == whole.vector_area_2x());
+        }
+      }
+    }
+  }
+  INFO(compared << " child views, " << occluded << " occluded, " << same_shape << " with the same vertices and kinds, "
+                << bridges << " bridged");
+  CHECK(compared > (sanitized_build ? 50 : 500));
+  CHECK(occluded > 10);
+  CHECK(same_shape * 10 > compared * 9);
 }
