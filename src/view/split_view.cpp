@@ -179,6 +179,64 @@ std::vector<RegionVertex> clip_loop(const Scene& scene, const std::vector<Region
   return out;
 }
 
+/// Split a clipped loop at its bridges: where the clip joins two parts of a child's view along a
+/// side, the loop runs along the side and back. Each edge is cut at the loop's vertices lying
+/// inside it, edges met both ways cancel, and the rest are linked into loops.
+std::vector<std::vector<RegionVertex>> split_bridges(const std::vector<RegionVertex>& loop) {
+  const std::size_t n = loop.size();
+  // Vertices by exact point; each edge cut at the vertices strictly inside it, in order
+  std::vector<std::size_t> id(n);
+  std::vector<const RegionVertex*> vertex;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t k = 0;
+    while (k < vertex.size() && !(vertex[k]->point == loop[i].point)) ++k;
+    if (k == vertex.size()) vertex.push_back(&loop[i]);
+    id[i] = k;
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Point_3 &a = loop[i].point, &b = loop[(i + 1) % n].point;
+    Vector_3 d = b - a;
+    std::vector<std::pair<Rational, std::size_t>> inside;
+    for (std::size_t k = 0; k < vertex.size(); ++k) {
+      const Point_3& x = vertex[k]->point;
+      if (!collinear(a, b, x) || x == a || x == b) continue;
+      Rational t = dot(x - a, d) / dot(d, d);
+      if (t > 0 && t < 1) inside.emplace_back(t, k);
+    }
+    std::sort(inside.begin(), inside.end());
+    std::size_t from = id[i];
+    for (const auto& [t, k] : inside) {
+      edges.emplace_back(from, k);
+      from = k;
+    }
+    edges.emplace_back(from, id[(i + 1) % n]);
+  }
+  // Edges met both ways are a bridge: both go
+  std::vector<bool> gone(edges.size(), false);
+  for (std::size_t i = 0; i < edges.size(); ++i)
+    for (std::size_t j = i + 1; j < edges.size() && !gone[i]; ++j)
+      if (!gone[j] && edges[i].first == edges[j].second && edges[i].second == edges[j].first) gone[i] = gone[j] = true;
+  if (std::none_of(gone.begin(), gone.end(), [](bool g) { return g; })) return {loop};
+  std::vector<std::vector<RegionVertex>> out;
+  for (std::size_t start = 0; start < edges.size(); ++start) {
+    if (gone[start]) continue;
+    std::vector<RegionVertex> piece;
+    std::size_t e = start;
+    while (!gone[e]) {
+      gone[e] = true;
+      piece.push_back(*vertex[edges[e].first]);
+      std::size_t next = edges.size();
+      for (std::size_t f = 0; f < edges.size() && next == edges.size(); ++f)
+        if (!gone[f] && edges[f].first == edges[e].second) next = f;
+      if (next == edges.size()) break;
+      e = next;
+    }
+    out.push_back(std::move(piece));
+  }
+  return out;
+}
+
 Vector_3 loop_area_2x(const std::vector<RegionVertex>& loop) {
   std::vector<Point_3> pts;
   for (const RegionVertex& v : loop) pts.push_back(v.point);
@@ -198,10 +256,9 @@ std::vector<VisibleRegion> split_view(const Scene& scene, const VisibleRegion& p
     r.candidates = parent.candidates;
     r.blockers = parent.blockers;
     r.blocker_polygons = parent.blocker_polygons;
-    for (const std::vector<RegionVertex>& loop : parent.loops) {
-      std::vector<RegionVertex> piece = clip_loop(scene, loop, c);
-      if (piece.size() >= 3 && !loop_area_2x(piece).is_zero()) r.loops.push_back(std::move(piece));
-    }
+    for (const std::vector<RegionVertex>& loop : parent.loops)
+      for (std::vector<RegionVertex>& piece : split_bridges(clip_loop(scene, loop, c)))
+        if (piece.size() >= 3 && !loop_area_2x(piece).is_zero()) r.loops.push_back(std::move(piece));
     r.unoccluded = parent.unoccluded || r.vector_area_2x() == c.normal;
     out.push_back(std::move(r));
   }

@@ -367,14 +367,11 @@ TEST_CASE("source refinement: a view split among the source's children is each c
                    b = contour_form_factor(Region3{on_source, sn, direct.point_loops()}, p, n).value;
             CHECK(std::abs(a - b) <= 1e-12 * std::max(1.0, std::abs(b)));
             // The same vertices and kinds, unless a degenerate vertex (a blocker's vertex exactly on
-            // a child's side) is kept on the straight side by one and dropped or doubled by the
-            // other, or the clip joins two parts of the child's view by a zero-width bridge along
-            // its side (one loop where the reference has two: the same area and contour sum)
+            // a child's side) is kept on the straight side by one and dropped or doubled by the other
             bool same = canonical(pieces[k]) == canonical(direct);
-            bool bridged = pieces[k].loops.size() < direct.loops.size();
             same_shape += same;
-            bridges += bridged;
-            if (!same && !bridged)
+            bridges += pieces[k].loops.size() != direct.loops.size();
+            if (!same)
               CHECK((pieces[k].kind_counts()[static_cast<std::size_t>(RegionVertexKind::degenerate)] > 0 ||
                      direct.kind_counts()[static_cast<std::size_t>(RegionVertexKind::degenerate)] > 0));
             sum = sum + pieces[k].vector_area_2x();
@@ -387,8 +384,9 @@ TEST_CASE("source refinement: a view split among the source's children is each c
     }
   }
   INFO(compared << " child views, " << occluded << " occluded, " << same_shape << " with the same vertices and kinds, "
-                << bridges << " bridged");
+                << bridges << " with another loop count");
   CHECK(compared > (sanitized_build ? 50 : 500));
   CHECK(occluded > 10);
   CHECK(same_shape * 10 > compared * 9);
+  CHECK(bridges == 0); // the parts the clip joins along a child's side are split again
 }
