@@ -93,6 +93,8 @@ nlohmann::ordered_json event_json(const SkeletonScene& sk, const SkeletonNodes& 
   }
   j["ends"] = ends;
   j["sample"] = exact_text(e.sample);
+  if (std::optional<StabbingLine> l = stabbing_line(sk, nodes, e, e.sample))
+    j["line"] = {{"point", exact_text(l->point)}, {"direction", exact_text(Point_3{} + l->direction)}};
   if (!e.conic.empty()) {
     nlohmann::ordered_json c = nlohmann::ordered_json::array();
     for (const Rational& x : e.conic) c.push_back(to_string(x));
@@ -170,7 +172,8 @@ int run_events(const EventsOptions& o) {
                     {"v", exact_text(Point_3{} + ev.frame.v)}};
       j["polyline_tolerance"] = tolerance;
       nlohmann::ordered_json outline = nlohmann::ordered_json::array();
-      for (const Point_3& x : scene.points_of(scene.polygons[static_cast<std::size_t>(r)])) outline.push_back(doubles(x));
+      for (const Point_3& x : scene.points_of(scene.polygons[static_cast<std::size_t>(r)]))
+        outline.push_back(doubles(x));
       j["receiver_outline"] = outline;
       j["arcs"] = ev.arcs;
       j["on_boundary"] = ev.on_boundary;

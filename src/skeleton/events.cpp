@@ -918,4 +918,45 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance) 
   return out;
 }
 
+std::optional<StabbingLine> stabbing_line(const SkeletonScene& scene, const SkeletonNodes& nodes,
+                                          const ReceiverEvent& e, const Point_3& x) {
+  auto through = [&](const Point_3& c) -> std::optional<StabbingLine> {
+    if (c == x) return std::nullopt;
+    return StabbingLine{x, c - x};
+  };
+  if (e.crossing_polygon >= 0) return std::nullopt;
+  if (e.node >= 0) {
+    const Node& n = nodes.nodes()[static_cast<std::size_t>(e.node)];
+    if (!n.is_rational()) return std::nullopt;
+    return StabbingLine{{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()},
+                        {n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()}};
+  }
+  auto edge_line = [&](int k) {
+    const SkeletonEdge& g = scene.edges()[static_cast<std::size_t>(k)];
+    return std::make_pair(scene.point(g.v0), scene.point(g.v1) - scene.point(g.v0));
+  };
+  switch (e.support.type) {
+  case ArcType::EV:
+  case ArcType::Fv:
+    return through(scene.point(e.support.vertex));
+  case ArcType::FE: {
+    const SkeletonFace& f = scene.faces()[static_cast<std::size_t>(e.support.plane)];
+    auto [a, u] = edge_line(e.support.edges[0]);
+    std::optional<Point_3> c = hit(a, u, Plane{f.normal, f.origin});
+    if (!c) return std::nullopt;
+    return through(*c);
+  }
+  case ArcType::EEE: { // x on one edge's line: the planes through x and the other two
+    for (auto [i, j] : {std::pair{0, 1}, std::pair{0, 2}, std::pair{1, 2}}) {
+      auto [a0, u0] = edge_line(e.support.edges[static_cast<std::size_t>(i)]);
+      auto [a1, u1] = edge_line(e.support.edges[static_cast<std::size_t>(j)]);
+      Vector_3 d = cross(cross(a0 - x, u0), cross(a1 - x, u1));
+      if (!d.is_zero()) return StabbingLine{x, d};
+    }
+    return std::nullopt;
+  }
+  }
+  return std::nullopt;
+}
+
 } // namespace penumbra

@@ -294,3 +294,49 @@ TEST_CASE("events: the curves on a receiver do not depend on the order of the fa
 
 } // namespace
 } // namespace penumbra
+
+namespace penumbra {
+namespace {
+
+/// Whether the line p + t d meets the segment's line (coplanar, or through it).
+bool meets_line(const StabbingLine& l, const Point_3& a, const Point_3& b) {
+  return sgn(dot(cross(l.direction, b - a), a - l.point)) == 0;
+}
+
+TEST_CASE("events: the stabbing line at a point of an event meets all its generators", "[skeleton][events]") {
+  // Paper sec. 5.3: a mesh vertex on an event records its line. Checked by incidence alone: the
+  // line passes through the point, through every vertex generator, meets every edge generator's
+  // line and lies in every plane generator.
+  Scene scene = load_scene_file(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell_box.obj").scene.value();
+  event_checks::EventSetup setup(scene);
+  std::size_t checked = 0;
+  for (int r : {0, 3, 4, 5, 8, 11}) {
+    ReceiverEvents ev = setup.finder->between(1, r, 1e-6 * polygon_diameter(scene, r));
+    for (const ReceiverEvent& e : ev.events)
+      for (const Point_3& x : e.polyline) {
+        if (e.crossing_polygon >= 0 || !e.coincident.empty()) continue; // merged: several lines
+        std::optional<StabbingLine> l = stabbing_line(*setup.sk, setup.nodes, e, x);
+        if (!l) continue;
+        INFO(to_string(e.support) << " at " << to_string(x));
+        CHECK(collinear(l->point, l->point + l->direction, x));
+        for (const EventGenerator& g : e.generators) {
+          if (g.kind == EventGenerator::Kind::vertex)
+            CHECK(collinear(l->point, l->point + l->direction, setup.sk->point(g.index)));
+          if (g.kind == EventGenerator::Kind::edge) {
+            const SkeletonEdge& edge = setup.sk->edges()[static_cast<std::size_t>(g.index)];
+            CHECK(meets_line(*l, setup.sk->point(edge.v0), setup.sk->point(edge.v1)));
+          }
+          if (g.kind == EventGenerator::Kind::plane) {
+            const SkeletonFace& f = setup.sk->faces()[static_cast<std::size_t>(g.index)];
+            CHECK(sgn(dot(f.normal, l->direction)) == 0);
+            CHECK(sgn(dot(f.normal, l->point - f.origin)) == 0);
+          }
+        }
+        ++checked;
+      }
+  }
+  CHECK(checked > 200);
+}
+
+} // namespace
+} // namespace penumbra

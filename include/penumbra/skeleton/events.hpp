@@ -157,6 +157,19 @@ private:
   std::unique_ptr<State> m;
 };
 
+/// The stabbing line of an event at a point x of its curve (paper sec. 5.3, "Treating
+/// degeneracies": a mesh vertex on an event records it): through x and the pencil's centre (EV: its
+/// vertex; Fv: its vertex; FE: where its edge pierces the plane), the regulus's transversal
+/// through x (the planes through x and the first two edges meet in it), or the node's line. Exact.
+/// nullopt for a crossing polygon's event (no line: a contact) or where the construction
+/// degenerates (x at the pencil's centre, or on an edge's line).
+struct StabbingLine {
+  Point_3 point;
+  Vector_3 direction;
+};
+std::optional<StabbingLine> stabbing_line(const SkeletonScene& scene, const SkeletonNodes& nodes,
+                                          const ReceiverEvent& e, const Point_3& x);
+
 /// The diameter of a polygon (rounded): the default polyline tolerance is 1e-6 of it.
 double polygon_diameter(const Scene& scene, int polygon);
 
