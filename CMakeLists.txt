@@ -14,9 +14,13 @@ endif()
 option(PENUMBRA_BUILD_TESTS "Build the Catch2 test binary" ON)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_FUZZ "Build libFuzzer targets (needs clang)" OFF)
+option(PENUMBRA_WEB_VIEWER "Bundle the web viewer (penumbra view) with three.js from npm" ON)
 
 include(cmake/penumbra_flags.cmake)
 include(cmake/penumbra_dependencies.cmake)
+if(PENUMBRA_WEB_VIEWER)
+  include(cmake/penumbra_viewer.cmake)
+endif()
 
 add_subdirectory(src)
 if(PENUMBRA_BUILD_TESTS)

@@ -13,4 +13,5 @@ if(NOT TARGET OpenMeshCore)
 endif()
 
 find_package(embree 3 REQUIRED)        # shadow rays for the ray-cast form factor estimate
-find_package(Boost 1.74 REQUIRED)      # Boost.Multiprecision (MPFR evaluation of form factors)
+find_package(Boost 1.74 REQUIRED)      # Boost.Multiprecision (MPFR evaluation of form factors), Boost.Beast (penumbra view --serve)
+find_package(Threads REQUIRED)         # the viewer's HTTP server (a thread a connection)

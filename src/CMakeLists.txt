@@ -34,8 +34,15 @@ penumbra_module(scene
 penumbra_module(io
   SOURCES io/report.cpp io/ply_writer.cpp io/png_writer.cpp io/points_csv.cpp io/svg_plot.cpp io/mesh_export.cpp io/gltf_writer.cpp
           io/csv_text.cpp io/ply_reader.cpp io/samples_csv.cpp io/pfm.cpp io/solution_dir.cpp io/reference_points.cpp
-          io/comparison.cpp io/radiance_lookup.cpp
-  DEPS penumbra_exact penumbra_scene penumbra_mesh nlohmann_json::nlohmann_json PNG::PNG)
+          io/comparison.cpp io/radiance_lookup.cpp io/web_viewer.cpp io/web_viewer_server.cpp io/web_viewer_assets.cpp
+  DEPS penumbra_exact penumbra_scene penumbra_mesh nlohmann_json::nlohmann_json PNG::PNG Boost::headers Threads::Threads)
+if(PENUMBRA_WEB_VIEWER)
+  set(viewer_index ${CMAKE_CURRENT_SOURCE_DIR}/viewer/index.html)
+  set_source_files_properties(io/web_viewer_assets.cpp PROPERTIES
+    OBJECT_DEPENDS "${viewer_index};${PENUMBRA_VIEWER_SCRIPT_FILE}"
+    COMPILE_DEFINITIONS "PENUMBRA_VIEWER_INDEX=\"${viewer_index}\";PENUMBRA_VIEWER_SCRIPT=\"${PENUMBRA_VIEWER_SCRIPT_FILE}\"")
+  add_dependencies(penumbra_io penumbra_viewer_bundle)
+endif()
 
 penumbra_module(skeleton
   SOURCES skeleton/skeleton_scene.cpp skeleton/tangency.cpp skeleton/line_trace.cpp skeleton/node.cpp
@@ -68,7 +75,7 @@ add_library(penumbra INTERFACE)
 target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
   penumbra_skeleton)
 
-add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/events.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp cli/reference.cpp)
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/events.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp cli/reference.cpp cli/view.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

@@ -33,6 +33,7 @@ add_executable(penumbra_tests
   cli/test_ff.cpp
   cli/test_solve.cpp
   cli/test_solve_glb.cpp
+  cli/test_view.cpp
   cli/test_reference.cpp
   radiosity/test_hsa91.cpp
   radiosity/test_vdhr.cpp
@@ -97,3 +98,18 @@ add_test(NAME scenes.generate.reproducible
          COMMAND ${CMAKE_COMMAND} -DPYTHON=${PENUMBRA_PYTHON3} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/regenerated_scenes -P ${CMAKE_CURRENT_SOURCE_DIR}/scene/regenerate_scenes.cmake)
 set_tests_properties(scenes.generate.reproducible PROPERTIES TIMEOUT 60 LABELS scenes)
+
+# The web viewer in headless Chromium (Debian's chromium; playwright-core and pngjs from the
+# viewer's npm packages): the page loads without errors and matches render.png
+if(PENUMBRA_WEB_VIEWER)
+  find_program(PENUMBRA_CHROMIUM chromium)
+  if(NOT PENUMBRA_CHROMIUM)
+    message(FATAL_ERROR "chromium is needed for the web viewer's test: run scripts/setup, "
+                        "or configure with -DPENUMBRA_WEB_VIEWER=OFF")
+  endif()
+  add_test(NAME viewer.headless
+           COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${PENUMBRA_VIEWER_NODE_MODULES} PENUMBRA_CHROMIUM=${PENUMBRA_CHROMIUM}
+                   ${PENUMBRA_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.cjs $<TARGET_FILE:penumbra_cli>
+                   ${PROJECT_SOURCE_DIR}/scenes/cornell_box.obj ${CMAKE_CURRENT_BINARY_DIR}/viewer_check)
+  set_tests_properties(viewer.headless PROPERTIES TIMEOUT 600 LABELS viewer)
+endif()

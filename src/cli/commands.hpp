@@ -22,6 +22,7 @@ void register_bench(CLI::App& app, Outcome& outcome);
 void register_export_reference(CLI::App& app, Outcome& outcome);
 void register_compare(CLI::App& app, Outcome& outcome);
 void register_reference(CLI::App& app, Outcome& outcome);
+void register_view(CLI::App& app, Outcome& outcome);
 
 /// A usage problem with an option's value, printed like a file diagnostic naming "penumbra
 /// <command>": throws InputError (exit 2).
@@ -31,7 +32,7 @@ void register_reference(CLI::App& app, Outcome& outcome);
 inline constexpr const char* two_sided_help =
     "Add each two-sided polygon's reverse as a polygon of its own (MGF 'sides 2', the default; every OBJ face)";
 
-/// Print "penumbra <what>: not built yet (see issue ...)" and return bad_input.
+/// Print "penumbra <what>: not built yet (<why>)" and return bad_input.
 int not_built(const char* what, const char* issue);
 
 } // namespace penumbra::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   register_export_reference(app, outcome);
   register_compare(app, outcome);
   register_reference(app, outcome);
+  register_view(app, outcome);
 
   try {
     app.parse(argc, argv);

@@ -77,6 +77,13 @@ void write_outputs(const std::string& out, const Scene& scene, const SolutionMes
   report.memory_peak_bytes = peak_memory_bytes();
   report.tone_map = ToneMapRecord{tone.world_adaptation_luminance(), tone.options().display_max_luminance,
                                   tone.options().luminous_efficacy};
+  report.render = RenderRecord{camera.eye,
+                               camera.target,
+                               camera.up,
+                               camera.fovy,
+                               render.size.width,
+                               render.size.height,
+                               RenderOptions{}.samples_per_axis};
   write_report(report, std::filesystem::path(out) / "report.json");
   if (!quiet)
     std::cerr << "wrote " << out

@@ -197,7 +197,15 @@ GltfObjects scene_objects(const Scene& scene, const std::vector<PlyTriangle>& tr
   GltfObjects out;
   for (const Object& o : scene.objects) out.names.push_back(o.name);
   std::map<int, int> object_of_polygon;
-  for (const Polygon& p : scene.polygons) object_of_polygon.emplace(p.number, p.object);
+  for (const Polygon& p : scene.polygons) {
+    object_of_polygon.emplace(p.number, p.object);
+    if (p.material < 0 || static_cast<std::size_t>(p.material) >= scene.materials.size())
+      throw std::invalid_argument("glb: polygon " + std::to_string(p.number) + " has no material");
+    if (scene.materials[static_cast<std::size_t>(p.material)].is_emitter()) out.emitter_polygons.push_back(p.number);
+  }
+  std::sort(out.emitter_polygons.begin(), out.emitter_polygons.end()); // a split face's parts share a number
+  out.emitter_polygons.erase(std::unique(out.emitter_polygons.begin(), out.emitter_polygons.end()),
+                             out.emitter_polygons.end());
   out.triangle_object.reserve(triangles.size());
   for (const PlyTriangle& t : triangles) {
     auto it = object_of_polygon.find(t.polygon);
@@ -217,6 +225,7 @@ std::string glb_bytes(const std::vector<PlyVertex>& vertices, const std::vector<
            {"scene", 0},
            {"scenes", Json::array({Json::object()})}};
   if (triangles.empty()) return glb_container(json_text(doc), {});
+  doc["scenes"][0]["extras"] = {{"emitter_polygons", objects.emitter_polygons}};
   doc["extensionsUsed"] = Json::array({"KHR_materials_unlit"});
   doc["materials"] = Json::array({Json{{"name", "unlit vertex colour"},
                                        {"pbrMetallicRoughness", {{"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},

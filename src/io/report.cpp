@@ -65,6 +65,15 @@ std::string to_json(const Report& r) {
     j["tone_map"] = {{"world_adaptation_cd_m2", r.tone_map->world_adaptation_cd_m2},
                      {"display_max_cd_m2", r.tone_map->display_max_cd_m2},
                      {"luminous_efficacy_lm_w", r.tone_map->luminous_efficacy_lm_w}};
+  if (r.render)
+    j["render"] = {{"camera",
+                    {{"eye", r.render->eye},
+                     {"target", r.render->target},
+                     {"up", r.render->up},
+                     {"fovy_degrees", r.render->fovy_degrees}}},
+                   {"width", r.render->width},
+                   {"height", r.render->height},
+                   {"samples_per_axis", r.render->samples_per_axis}};
   j["warnings"] = r.warnings;
   // Scene paths and warnings carry the scene's bytes: invalid UTF-8 is replaced (U+FFFD), not thrown on
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

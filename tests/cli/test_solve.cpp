@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 
 using namespace penumbra::test;
 namespace fs = std::filesystem;
@@ -24,6 +26,13 @@ TEST_CASE("solve --method hsa91 writes solution.ply, report.json, render.png on 
   CHECK(j["method"] == "hsa91");
   CHECK(j["counts"]["leaf_triangles"].get<int>() > 17);
   CHECK(j["counts"]["iterations"].get<int>() >= 2);
+  // The camera and size of render.png: the Cornell box data page's camera (render/camera.hpp)
+  CHECK(j["render"]["camera"]["eye"] == nlohmann::json::array({278.0, 273.0, -800.0}));
+  CHECK(j["render"]["camera"]["target"] == nlohmann::json::array({278.0, 273.0, 0.0}));
+  CHECK(j["render"]["camera"]["up"] == nlohmann::json::array({0.0, 1.0, 0.0}));
+  CHECK(j["render"]["camera"]["fovy_degrees"].get<double>() == Approx(2 * std::atan(12.5 / 35) * 180 / std::numbers::pi));
+  CHECK(j["render"]["width"] == 64);
+  CHECK(j["render"]["height"] == 48);
   // Emitted power: π Ke A of the light, mean over channels: π · 11 · 13650
   CHECK(j["energy"]["emitted_w"].get<double>() == Approx(3.141592653589793 * 11 * 13650).epsilon(1e-9));
   double balance = j["energy"]["emitted_w"].get<double>() - j["energy"]["absorbed_w"].get<double>() -

@@ -7,6 +7,7 @@
 
 #include "support/glb_reader.hpp"
 #include "support/run.hpp"
+#include "support/solved_cornell.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -14,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <tuple>
 
 using namespace penumbra::test;
@@ -21,14 +23,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The Cornell box solved with the solve tests' coarse elements and tiny images, into a fresh folder.
+/// The Cornell box solved coarsely, with solution.glb.
 fs::path solve_cornell(const std::string& name) {
-  fs::path out = fs::temp_directory_path() / ("penumbra-glb-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  RunResult r = run_cli("solve " + shell_quote(source_path("scenes/cornell_box.obj")) + " --out " +
-                        shell_quote(out.string()) + " --method hsa91 --min-area 0.003 --size 16x16 --quiet");
-  INFO(r.err);
-  REQUIRE(r.status == 0);
+  fs::path out = solve_cornell_coarse("glb-" + name);
   REQUIRE(fs::exists(out / "solution.glb"));
   return out;
 }
@@ -51,6 +48,33 @@ double ward_display_per_radiance(const nlohmann::json& tone) {
   return tone["luminous_efficacy_lm_w"].get<double>() * std::pow(ratio, 2.5) / l_dmax;
 }
 
+/// The numbers (ordinals of `f` lines) of an OBJ file's faces whose material emits (a `Ke` line with
+/// a non-zero value in the MTL file beside it).
+std::vector<int> obj_emitting_faces(const std::string& obj, const std::string& mtl) {
+  std::vector<std::string> emitting;
+  std::ifstream m(mtl);
+  std::string current;
+  for (std::string line; std::getline(m, line);) {
+    std::istringstream in(line);
+    std::string key;
+    in >> key;
+    if (key == "newmtl") in >> current;
+    double r = 0, g = 0, b = 0;
+    if (key == "Ke" && (in >> r >> g >> b) && (r > 0 || g > 0 || b > 0)) emitting.push_back(current);
+  }
+  std::vector<int> faces;
+  std::ifstream o(obj);
+  int face = 0;
+  for (std::string line; std::getline(o, line);) {
+    if (line.rfind("usemtl ", 0) == 0) current = line.substr(7);
+    if (line.rfind("f ", 0) == 0) {
+      if (std::find(emitting.begin(), emitting.end(), current) != emitting.end()) faces.push_back(face);
+      ++face;
+    }
+  }
+  return faces;
+}
+
 using Face = std::tuple<std::array<std::uint32_t, 3>, int, int>; ///< vertices, level, polygon
 
 } // namespace
@@ -69,6 +93,11 @@ TEST_CASE("solution.glb holds solution.ply's vertices, radiance, colours and lev
   std::vector<std::string> nodes;
   for (const auto& n : j["nodes"]) nodes.push_back(n["name"].get<std::string>());
   CHECK(nodes == obj_object_names(source_path("scenes/cornell_box.obj")));
+  // The emitting polygons, for a viewer to draw lights in front of coplanar surfaces
+  const std::vector<int> emitters =
+      obj_emitting_faces(source_path("scenes/cornell_box.obj"), source_path("scenes/cornell_box.mtl"));
+  CHECK(emitters.size() == 1);
+  CHECK(j["scenes"][0]["extras"]["emitter_polygons"].get<std::vector<int>>() == emitters);
 
   // Every primitive's vertices are PLY vertices (first = byteOffset / 12), its faces PLY faces
   std::vector<bool> covered(ply.positions.size(), false);

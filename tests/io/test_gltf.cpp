@@ -137,21 +137,25 @@ TEST_CASE("a GLB without faces has no buffer and no node; a name not UTF-8 is re
   CHECK_THROWS_AS(glb_bytes(f.vertices, f.triangles, f.objects), std::invalid_argument);
 }
 
-TEST_CASE("scene_objects gives each triangle the object of its polygon number, split faces included", "[io][gltf]") {
+TEST_CASE("scene_objects gives each triangle the object of its polygon number, split faces included; the emitters",
+          "[io][gltf]") {
   Scene scene;
   scene.objects = {Object{"x", {}}, Object{"y", {}}};
-  for (auto [number, part, object] :
-       {std::array{0, 0, 1}, std::array{1, 0, 0}, std::array{2, 0, 1}, std::array{2, 1, 1}}) {
+  scene.materials = {Material{"white", {0.5, 0.5, 0.5}, {0, 0, 0}, {}}, Material{"lamp", {0, 0, 0}, {0, 0, 1}, {}}};
+  for (auto [number, part, object, material] : {std::array{0, 0, 1, 0}, std::array{1, 0, 0, 0},
+                                                std::array{2, 0, 1, 1}, std::array{2, 1, 1, 1}}) {
     Polygon p;
     p.number = number;
     p.part = part;
     p.object = object;
+    p.material = material;
     scene.polygons.push_back(p);
   }
   std::vector<PlyTriangle> triangles{{{0, 1, 2}, 2, 0}, {{0, 1, 2}, 0, 0}, {{0, 1, 2}, 1, 3}};
   GltfObjects o = scene_objects(scene, triangles);
   CHECK(o.names == std::vector<std::string>{"x", "y"});
   CHECK(o.triangle_object == std::vector<int>{1, 1, 0});
+  CHECK(o.emitter_polygons == std::vector<int>{2}); // once, though its face was split in two
   triangles.push_back({{0, 1, 2}, 5, 0});
   CHECK_THROWS_AS(scene_objects(scene, triangles), std::invalid_argument);
 }

@@ -30,10 +30,13 @@ namespace penumbra {
 struct GltfObjects {
   std::vector<std::string> names;   ///< per object, its node's and mesh's name
   std::vector<int> triangle_object; ///< per triangle, an index into names
+  std::vector<int> emitter_polygons; ///< the numbers of the polygons that emit, ascending
 };
 
-/// Each triangle's object: the object of the scene polygon whose number is triangle.polygon.
-/// Throws std::invalid_argument for a polygon number the scene does not have. Cost: O(polygons + triangles).
+/// Each triangle's object: the object of the scene polygon whose number is triangle.polygon; and
+/// the scene's emitting polygons.
+/// Throws std::invalid_argument for a polygon number the scene does not have, or a polygon without
+/// a material. Cost: O(polygons log polygons + triangles).
 GltfObjects scene_objects(const Scene& scene, const std::vector<PlyTriangle>& triangles);
 
 /// The bytes of solution.glb: per vertex POSITION (with min and max), COLOR_0 (the sRGB decode of

@@ -5,6 +5,7 @@
 
 #include "penumbra/exact/degeneracy.hpp"
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -35,6 +36,15 @@ struct ToneMapRecord {
   double luminous_efficacy_lm_w = 0; ///< K
 };
 
+/// The camera and image of render.png and render.pfm, so that a viewer can show the same view
+/// (`penumbra view`) and a renderer can reproduce it.
+struct RenderRecord {
+  std::array<double, 3> eye{}, target{}, up{};
+  double fovy_degrees = 0;
+  int width = 0, height = 0;
+  int samples_per_axis = 0; ///< n × n samples a pixel
+};
+
 /// Raised when a key of report.json changes meaning.
 inline constexpr int report_schema_version = 1;
 
@@ -49,6 +59,7 @@ struct Report {
   std::vector<EffectDecision> effects;
   std::optional<EnergyBalance> energy;
   std::optional<ToneMapRecord> tone_map;
+  std::optional<RenderRecord> render;
   std::vector<std::string> warnings;
 
   void add_timing(std::string phase, double seconds) { timings.emplace_back(std::move(phase), seconds); }
