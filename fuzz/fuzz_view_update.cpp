@@ -37,17 +37,6 @@ Point_3 dyadic_point(const std::vector<Point_3>& pts, std::mt19937& rng) {
   return pts[0] + u * (pts[k] - pts[0]) + v * (pts[k + 1] - pts[0]);
 }
 
-/// The source element: the square, or a triangle of its fan split at the edges' midpoints.
-Element source_element(const Scene& s, unsigned seed) {
-  std::vector<Point_3> sq = s.points_of(s.polygons[0]);
-  if (seed % 9 == 8) return Element::whole(s, 0);
-  const Point_3 &a = sq[0], &b = sq[1 + (seed / 9) % 2], &c = sq[2 + (seed / 9) % 2];
-  Rational h(1, 2);
-  Point_3 ab = a + h * (b - a), bc = b + h * (c - b), ca = c + h * (a - c);
-  std::vector<std::vector<Point_3>> four{{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
-  return Element{0, four[seed % 4]};
-}
-
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -56,7 +45,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FUZZ_CHECK_MSG(input.loaded.scene.has_value(), "the generated scene does not load:\n" + input.obj);
   const Scene& s = *input.loaded.scene;
   const Point_3& p = input.viewpoint;
-  Element source = source_element(s, input.seed);
+  Element source = fuzz::source_element(s, input.seed);
   Element receiver = input.seed & 16 ? Element::point(p)
                                      : Element{-1, {p, p + Vector_3{Rational(1, 2), 0, 0}, p + Vector_3{0, Rational(1, 2), 0}}};
   ShaftCuller shafts(s);

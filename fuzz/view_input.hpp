@@ -7,6 +7,7 @@
 
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/obj_loader.hpp"
+#include "penumbra/view/element.hpp"
 
 #include <array>
 #include <optional>
@@ -51,6 +52,18 @@ inline ViewInput read_view_input(Bytes& in) {
     return std::nullopt;
   });
   return v;
+}
+
+/// The source element the seed byte picks: the square (polygon 0), or one triangle of its fan
+/// split at the edges' midpoints.
+inline Element source_element(const Scene& s, unsigned seed) {
+  std::vector<Point_3> sq = s.points_of(s.polygons[0]);
+  if (seed % 9 == 8) return Element::whole(s, 0);
+  const Point_3 &a = sq[0], &b = sq[1 + (seed / 9) % 2], &c = sq[2 + (seed / 9) % 2];
+  Rational h(1, 2);
+  Point_3 ab = a + h * (b - a), bc = b + h * (c - b), ca = c + h * (a - c);
+  std::vector<std::vector<Point_3>> four{{a, ab, ca}, {ab, b, bc}, {ca, bc, c}, {ab, bc, ca}};
+  return Element{0, four[seed % 4]};
 }
 
 } // namespace penumbra::fuzz

@@ -9,7 +9,7 @@ endfunction()
 penumbra_module(exact
   SOURCES exact/rational.cpp exact/point.cpp exact/predicates.cpp exact/polygon_2.cpp
           exact/quadratic_number.cpp exact/plucker.cpp exact/lines_through_four.cpp exact/interval.cpp
-  DEPS PkgConfig::GMPXX CGAL::CGAL ${MPFR_LIBRARY})
+  DEPS PkgConfig::GMPXX CGAL::CGAL ${MPFR_LIBRARY} Threads::Threads)
 
 # The default scene, compiled in (scene/cornell_box.hpp); reconfigures when the files change
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
@@ -50,6 +50,7 @@ penumbra_module(skeleton
   DEPS penumbra_exact penumbra_scene penumbra_view)
 penumbra_module(view
   SOURCES view/box_tree.cpp view/visible_region.cpp view/shaft.cpp view/double_view.cpp view/split_view.cpp
+          view/view_batch.cpp
   DEPS penumbra_exact penumbra_scene)
 
 penumbra_module(formfactor

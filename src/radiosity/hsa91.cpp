@@ -1,5 +1,6 @@
 #include "penumbra/radiosity/hsa91.hpp"
 
+#include "penumbra/parallel.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/view/shaft.hpp"
@@ -13,7 +14,6 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace penumbra {
 
@@ -288,22 +288,15 @@ private:
   // --- Gather and push-pull -----------------------------------------------------------------
 
   void gather() {
-    auto work = [&](std::size_t first, std::size_t step) {
-      for (std::size_t i = first; i < m_elements.size(); i += step) {
-        Element& e = m_elements[i];
-        Rgb h{0, 0, 0};
-        for (const Link& l : e.links) {
-          const Rgb& b = m_elements[static_cast<std::size_t>(l.source)].b;
-          for (int k = 0; k < 3; ++k) h[static_cast<std::size_t>(k)] += l.ff * l.vis * b[static_cast<std::size_t>(k)];
-        }
-        e.gathered = h;
+    parallel_for(m_elements.size(), static_cast<unsigned>(std::max(1, m_o.threads)), [&](std::size_t i, unsigned) {
+      Element& e = m_elements[i];
+      Rgb h{0, 0, 0};
+      for (const Link& l : e.links) {
+        const Rgb& b = m_elements[static_cast<std::size_t>(l.source)].b;
+        for (int k = 0; k < 3; ++k) h[static_cast<std::size_t>(k)] += l.ff * l.vis * b[static_cast<std::size_t>(k)];
       }
-    };
-    int threads = std::max(1, m_o.threads);
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work, static_cast<std::size_t>(t), static_cast<std::size_t>(threads));
-    work(0, static_cast<std::size_t>(threads));
-    for (std::thread& t : pool) t.join();
+      e.gathered = h;
+    });
   }
 
   /// Push irradiance down, pull radiosity up (area-weighted); returns the element's radiosity.

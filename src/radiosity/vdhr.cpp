@@ -1,5 +1,6 @@
 #include "penumbra/radiosity/vdhr.hpp"
 
+#include "penumbra/parallel.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/formfactor/contour_mpfr.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
@@ -25,7 +26,6 @@
 #include <span>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 namespace penumbra {
 
@@ -605,15 +605,13 @@ private:
     ff.assign(todo.size(), ViewValue{});
     const std::size_t threads = static_cast<std::size_t>(std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size()))));
     std::vector<ViewCounters> counts(threads);
-    auto work = [&](std::size_t t) {
-      for (std::size_t i = t; i < todo.size(); i += threads) ff[i] = compute_view(todo[i], counts[t]);
-      // MPFR keeps constants (π, atan's tables) per thread: free them before the thread ends
-      if (m_o.mpfr_bits > 0) mpfr_free_cache();
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    if (!todo.empty()) work(0);
-    for (std::thread& t : pool) t.join();
+    parallel_for(
+        todo.size(), static_cast<unsigned>(threads),
+        [&](std::size_t i, unsigned t) { ff[i] = compute_view(todo[i], counts[t]); },
+        // MPFR keeps constants (π, atan's tables) per thread: free them before the thread ends
+        [&](unsigned) {
+          if (m_o.mpfr_bits > 0) mpfr_free_cache();
+        });
     for (const ViewCounters& c : counts) {
       for (Degeneracy g : DegeneracyCounts::all()) m_stats.degeneracies.add(g, c.tags[g]);
       m_stats.view_vertices += c.region_vertices;

@@ -1,20 +1,18 @@
 #include "penumbra/render/path_tracer.hpp"
 
+#include "penumbra/parallel.hpp"
+
 #include "penumbra/formfactor/internal/embree_scene.hpp"
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <mutex>
 #include <numbers>
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace penumbra {
 
@@ -357,27 +355,10 @@ std::vector<RadianceEstimate> PathTracer::radiance(const std::vector<RadianceQue
     if (q.polygon < 0 || static_cast<std::size_t>(q.polygon) >= m_impl->surfaces.size())
       throw std::invalid_argument("PathTracer: polygon index out of range");
 
-  // Workers take the next point in turn; the first failure is rethrown here
   std::vector<RadianceEstimate> out(queries.size());
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t k = next++; k < queries.size(); k = next++) {
-      try {
-        out[k] = radiance(queries[k].p, queries[k].polygon, spp, point_seed(seed, k));
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  const std::size_t extra = std::min<std::size_t>(static_cast<std::size_t>(threads), queries.size());
-  for (std::size_t t = 1; t < extra; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(queries.size(), static_cast<unsigned>(threads), [&](std::size_t k, unsigned) {
+    out[k] = radiance(queries[k].p, queries[k].polygon, spp, point_seed(seed, k));
+  });
   return out;
 }
 

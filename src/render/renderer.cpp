@@ -1,15 +1,15 @@
 #include "penumbra/render/renderer.hpp"
 
+#include "penumbra/parallel.hpp"
+
 #include <embree3/rtcore.h>
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace penumbra {
 
@@ -266,8 +266,8 @@ private:
   }
 };
 
-/// Shade every pixel of the image, each the mean of n × n stratified samples, rows round-robin
-/// over the threads, and hand it to put(x, y, colour) (called concurrently for distinct pixels).
+/// Shade every pixel of the image, each the mean of n × n stratified samples, a row at a time on
+/// the threads, and hand it to put(x, y, colour) (called concurrently for distinct pixels).
 template <class Put>
 void shade_image(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap* tone_map,
                  const RenderOptions& options, const Put& put) {
@@ -276,39 +276,21 @@ void shade_image(const SolutionMesh& mesh, const Camera& camera, int width, int 
   const Shader shader(mesh, camera, width, height, tone_map, options);
 
   const int n = options.samples_per_axis;
-  auto shade_rows = [&](int first) {
-    for (int y = first; y < height; y += options.threads)
-      for (int x = 0; x < width; ++x) {
-        std::array<double, 3> sum{0, 0, 0};
-        for (int j = 0; j < n; ++j)
-          for (int i = 0; i < n; ++i) {
-            const std::array<float, 3> s = shader.sample(x + (i + 0.5) / n, y + (j + 0.5) / n);
-            for (std::size_t c = 0; c < 3; ++c) sum[c] += s[c];
-          }
-        put(x, y,
-            std::array<float, 3>{static_cast<float>(sum[0] / (n * n)), static_cast<float>(sum[1] / (n * n)),
-                                 static_cast<float>(sum[2] / (n * n))});
-      }
+  auto shade_row = [&](int y) {
+    for (int x = 0; x < width; ++x) {
+      std::array<double, 3> sum{0, 0, 0};
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const std::array<float, 3> s = shader.sample(x + (i + 0.5) / n, y + (j + 0.5) / n);
+          for (std::size_t c = 0; c < 3; ++c) sum[c] += s[c];
+        }
+      put(x, y,
+          std::array<float, 3>{static_cast<float>(sum[0] / (n * n)), static_cast<float>(sum[1] / (n * n)),
+                               static_cast<float>(sum[2] / (n * n))});
+    }
   };
-  const int threads = std::min(options.threads, height);
-  std::vector<std::exception_ptr> errors(static_cast<std::size_t>(threads));
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k)
-    pool.emplace_back([&, k] {
-      try {
-        shade_rows(k);
-      } catch (...) {
-        errors[static_cast<std::size_t>(k)] = std::current_exception();
-      }
-    });
-  try {
-    shade_rows(0);
-  } catch (...) {
-    errors[0] = std::current_exception();
-  }
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
+  parallel_for(static_cast<std::size_t>(height), static_cast<unsigned>(options.threads),
+               [&](std::size_t y, unsigned) { shade_row(static_cast<int>(y)); });
 }
 
 std::size_t pixel_index(int x, int y, int width) {

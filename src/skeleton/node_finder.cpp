@@ -1,5 +1,7 @@
 #include "penumbra/skeleton/node_finder.hpp"
 
+#include "penumbra/parallel.hpp"
+
 #include "penumbra/exact/lines_through_four.hpp"
 #include "penumbra/exact/plucker.hpp"
 #include "penumbra/skeleton/internal/trace_refs.hpp"
@@ -7,14 +9,11 @@
 #include "penumbra/skeleton/tangency.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <set>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 #include <unordered_map>
 
@@ -78,7 +77,7 @@ class Finder {
 public:
   Finder(const SkeletonScene& s, const NodeFinderOptions& o) : m_s(s), m_opt(o) {
     find_enclosures();
-    m_threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+    m_threads = resolve_threads(o.threads);
   }
 
   void vv();
@@ -147,22 +146,7 @@ private:
 template <class Step>
 void Finder::run_loop(std::size_t n, Step&& step) {
   std::vector<Found> steps(n);
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> failure(m_threads);
-  auto work = [&](unsigned worker) {
-    try {
-      for (std::size_t i; (i = next.fetch_add(1)) < n;) step(i, steps[i], worker);
-    } catch (...) {
-      failure[worker] = std::current_exception();
-      next = n; // the others stop at their next step
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned w = 1; w < m_threads && w < n; ++w) pool.emplace_back(work, w);
-  work(0);
-  for (std::thread& t : pool) t.join();
-  for (const std::exception_ptr& e : failure)
-    if (e) std::rethrow_exception(e);
+  parallel_for(n, m_threads, [&](std::size_t i, unsigned worker) { step(i, steps[i], worker); });
   for (Found& f : steps) merge(std::move(f));
 }
 

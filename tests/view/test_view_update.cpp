@@ -9,6 +9,7 @@
 #include "penumbra/scene/load.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/split_view.hpp"
+#include "penumbra/view/view_batch.hpp"
 #include "penumbra/view/visible_region.hpp"
 
 #include "support/build_kind.hpp"
@@ -208,6 +209,52 @@ TEST_CASE("views from complete blocker lists equal the Boolean reference over th
   CHECK(compared > 300);
   CHECK(occluded > 20);
   CHECK(elements > 50);
+}
+
+TEST_CASE("views of many points on 1, 2 and 4 threads: each the view computed alone, in query order",
+          "[view][update][threads]") {
+  std::mt19937 rng(23);
+  std::size_t compared = 0, with_lists = 0, occluded = 0;
+  for (const Scene& s : corpus_scenes()) {
+    ExactViewer viewer(s);
+    ShaftCuller shafts(s);
+    const int np = static_cast<int>(s.polygons.size());
+    std::vector<ViewQuery> queries;
+    const int links = sanitized_build ? 2 : 6;
+    for (int k = 0; k < links; ++k) {
+      const int src = std::uniform_int_distribution<int>(0, np - 1)(rng),
+                rcv = std::uniform_int_distribution<int>(0, np - 1)(rng);
+      if (src == rcv) continue;
+      std::vector<Element> pieces = subdivided(s, src);
+      Element source = k % 2 ? Element::whole(s, src) : pieces[rng() % pieces.size()];
+      Element receiver = Element::whole(s, rcv);
+      std::vector<int> list = shafts.blocker_list(source, receiver);
+      for (int t = 0; t < 6; ++t)
+        queries.push_back(ViewQuery{source, random_point(receiver.points, rng, t % 3),
+                                    t % 2 ? std::optional<std::vector<int>>(list) : std::nullopt});
+    }
+    std::vector<VisibleRegion> alone;
+    for (const ViewQuery& q : queries)
+      alone.push_back(q.blockers ? viewer.visible_region(q.source, q.p, *q.blockers)
+                                 : viewer.visible_region(q.source, q.p));
+    for (unsigned threads : {1u, 2u, 4u}) {
+      const std::vector<VisibleRegion> batch = visible_regions(viewer, queries, threads);
+      REQUIRE(batch.size() == queries.size());
+      for (std::size_t i = 0; i < queries.size(); ++i) {
+        INFO(threads << " threads, query " << i << " at " << to_string(queries[i].p));
+        CHECK(same_region(batch[i], alone[i]));
+        CHECK(to_string(batch[i].viewpoint) == to_string(queries[i].p));
+      }
+    }
+    compared += queries.size();
+    for (std::size_t i = 0; i < queries.size(); ++i) {
+      with_lists += queries[i].blockers.has_value();
+      occluded += !alone[i].unoccluded;
+    }
+  }
+  CHECK(compared > 200);
+  CHECK(with_lists > 100);
+  CHECK(occluded > 20);
 }
 
 TEST_CASE("element views add up: the subdivision's views cover the polygon's view exactly", "[view][update]") {
