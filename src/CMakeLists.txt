@@ -46,7 +46,7 @@ endif()
 
 penumbra_module(skeleton
   SOURCES skeleton/skeleton_scene.cpp skeleton/tangency.cpp skeleton/line_trace.cpp skeleton/node.cpp
-          skeleton/node_finder.cpp skeleton/arcs.cpp skeleton/point_view.cpp skeleton/check.cpp skeleton/pairs.cpp skeleton/events.cpp
+          skeleton/node_finder.cpp skeleton/arcs.cpp skeleton/point_view.cpp skeleton/check.cpp skeleton/pairs.cpp skeleton/events.cpp skeleton/skeleton.cpp
   DEPS penumbra_exact penumbra_scene penumbra_view)
 penumbra_module(view
   SOURCES view/box_tree.cpp view/visible_region.cpp view/shaft.cpp view/double_view.cpp view/split_view.cpp

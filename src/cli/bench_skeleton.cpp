@@ -10,10 +10,9 @@
 #include "commands.hpp"
 
 #include "penumbra/io/svg_plot.hpp"
-#include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/furnished_room.hpp"
 #include "penumbra/skeleton/check.hpp"
-#include "penumbra/skeleton/node_finder.hpp"
+#include "penumbra/skeleton/skeleton.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -88,163 +87,146 @@ std::vector<int> parse_copies(const std::string& text) {
   return out;
 }
 
-} // namespace
+/// The nodes, the global arcs and every vertex's links of one size, exactly, with the checker's
+/// violations; the links are kept for the comparison with the inexact ones.
+std::vector<PointView> measure_exact(Row& r, Skeleton& skeleton) {
+  const SkeletonScene& sk = skeleton.skeleton_scene();
+  std::size_t heap0 = heap_in_use();
+  const SkeletonNodes& nodes = skeleton.nodes();
+  r.node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap0);
+  r.node_seconds = skeleton.node_seconds();
+  r.node_phase = nodes.phase_seconds();
+  r.nodes = nodes.counts().total();
 
-int bench_skeleton(const BenchOptions& o) {
-  std::vector<int> sizes = parse_copies(o.copies);
-  const Scene room = o.scene.empty() ? furnished_room() : load_scene(o.scene);
-  // Copies side by side along x, one unit apart
-  Rational lo = room.vertices.front().x, hi = lo;
-  for (const Point_3& p : room.vertices) {
-    if (p.x < lo) lo = p.x;
-    if (p.x > hi) hi = p.x;
+  std::size_t heap_a = heap_in_use();
+  const SkeletonArcs& global = skeleton.arcs();
+  r.arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap_a);
+  r.arc_seconds = skeleton.arc_seconds();
+  r.global_arcs = global.counts().total();
+  r.arc_types = global.counts().by_type;
+  std::vector<std::string> gaps;
+  r.violations += check_arcs(sk, nodes, global, &gaps).size();
+  r.gaps = gaps.size();
+
+  std::size_t heap1 = heap_in_use();
+  auto t2 = Clock::now();
+  PointViewer& viewer = skeleton.point_viewer();
+  std::vector<PointView> views;
+  for (std::size_t v = 0; v < sk.vertices().size(); ++v) views.push_back(viewer.view(sk.point(static_cast<int>(v))));
+  auto t3 = Clock::now();
+  r.link_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap1);
+  r.link_seconds = std::chrono::duration<double>(t3 - t2).count();
+  for (const PointView& v : views) {
+    r.arcs += v.arcs.size();
+    r.links += v.arcs_of.size();
+    r.violations += check_point_view(viewer, v).size();
   }
-  const Vector_3 step{hi - lo + 1, 0, 0};
-  std::vector<Row> rows;
-  for (int copies : sizes) {
-    Row r;
-    r.copies = copies;
-    Scene scene = replicate(room, copies, step);
-    Adjacency adjacency = Adjacency::build(scene);
-    SkeletonScene sk(scene, adjacency);
-    r.polygons = scene.polygons.size();
-    r.vertices = sk.vertices().size();
-    r.edges = sk.edges().size();
+  r.violations += check_nodes(nodes).size();
+  return views;
+}
 
-    std::size_t heap0 = heap_in_use();
-    auto t0 = Clock::now();
-    SkeletonNodes nodes = SkeletonNodes::find(sk);
-    auto t1 = Clock::now();
-    r.node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap0);
-    r.node_seconds = std::chrono::duration<double>(t1 - t0).count();
-    r.node_phase = nodes.phase_seconds();
-    r.nodes = nodes.counts().total();
+/// The nodes and arcs with their line traces in double, checked by the exact checker and compared
+/// with the exact nodes.
+void measure_inexact_skeleton(Row& r, const Scene& scene, const SkeletonNodes& exact_nodes) {
+  Skeleton inexact(scene, SkeletonOptions{Predicates::inexact, 0});
+  std::size_t h0 = heap_in_use();
+  const SkeletonNodes& inodes = inexact.nodes();
+  r.inexact_node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h0);
+  std::size_t h1 = heap_in_use();
+  const SkeletonArcs& iarcs = inexact.arcs();
+  r.inexact_arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h1);
+  r.inexact_node_seconds = inexact.node_seconds();
+  r.inexact_arc_seconds = inexact.arc_seconds();
+  r.inexact_nodes = inodes.counts().total();
+  r.inexact_arcs = iarcs.counts().total();
+  const SkeletonScene& sk = inexact.skeleton_scene();
+  std::vector<std::string> igaps;
+  r.inexact_skeleton_violations = check_nodes(inodes).size() + check_nodes_exact(sk, inodes).size() +
+                                  check_arcs(sk, inodes, iarcs, &igaps).size() + inodes.counts().inexact_failures +
+                                  iarcs.counts().inexact_failures;
+  r.inexact_gaps = igaps.size();
+  r.nodes_missing = nodes_not_in(exact_nodes, inodes);
+  r.nodes_extra = nodes_not_in(inodes, exact_nodes);
+}
 
-    std::size_t heap_a = heap_in_use();
-    auto ta = Clock::now();
-    SkeletonArcs global = SkeletonArcs::build(sk, nodes);
-    auto tb = Clock::now();
-    r.arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap_a);
-    r.arc_seconds = std::chrono::duration<double>(tb - ta).count();
-    r.global_arcs = global.counts().total();
-    r.arc_types = global.counts().by_type;
-    std::vector<std::string> gaps;
-    r.violations += check_arcs(sk, nodes, global, &gaps).size();
-    r.gaps = gaps.size();
-
-    std::size_t heap1 = heap_in_use();
-    auto t2 = Clock::now();
-    PointViewer viewer(sk);
-    std::vector<PointView> views;
-    for (std::size_t v = 0; v < sk.vertices().size(); ++v) views.push_back(viewer.view(sk.point(static_cast<int>(v))));
-    auto t3 = Clock::now();
-    r.link_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap1);
-    r.link_seconds = std::chrono::duration<double>(t3 - t2).count();
-    for (const PointView& v : views) {
-      r.arcs += v.arcs.size();
-      r.links += v.arcs_of.size();
-      r.violations += check_point_view(viewer, v).size();
+/// The same links with the predicates in double: time, checker violations, and the (vertex,
+/// polygon) regions that differ from the exact ones.
+void measure_inexact_links(Row& r, Skeleton& skeleton, const std::vector<PointView>& views) {
+  const SkeletonScene& sk = skeleton.skeleton_scene();
+  const std::size_t polygons = skeleton.scene().polygons.size();
+  PointViewer& viewer = skeleton.point_viewer();
+  PointViewer inexact(sk, Predicates::inexact);
+  auto t4 = Clock::now();
+  std::vector<std::optional<PointView>> inexact_views;
+  for (std::size_t v = 0; v < sk.vertices().size(); ++v) {
+    try {
+      inexact_views.push_back(inexact.view(sk.point(static_cast<int>(v))));
+    } catch (const std::logic_error&) {
+      inexact_views.emplace_back(); // the view itself failed: one violation
     }
-    r.violations += check_nodes(nodes).size();
-
-    // The nodes and arcs with their traces in double
-    {
-      NodeFinderOptions fo;
-      fo.predicates = Predicates::inexact;
-      std::size_t h0 = heap_in_use();
-      auto i0 = Clock::now();
-      SkeletonNodes inodes = SkeletonNodes::find(sk, fo);
-      auto i1 = Clock::now();
-      r.inexact_node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h0);
-      std::size_t h1 = heap_in_use();
-      SkeletonArcs iarcs = SkeletonArcs::build(sk, inodes, Predicates::inexact);
-      auto i2 = Clock::now();
-      r.inexact_arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h1);
-      r.inexact_node_seconds = std::chrono::duration<double>(i1 - i0).count();
-      r.inexact_arc_seconds = std::chrono::duration<double>(i2 - i1).count();
-      r.inexact_nodes = inodes.counts().total();
-      r.inexact_arcs = iarcs.counts().total();
-      std::vector<std::string> igaps;
-      r.inexact_skeleton_violations = check_nodes(inodes).size() + check_nodes_exact(sk, inodes).size() +
-                                      check_arcs(sk, inodes, iarcs, &igaps).size() + inodes.counts().inexact_failures +
-                                      iarcs.counts().inexact_failures;
-      r.inexact_gaps = igaps.size();
-      r.nodes_missing = nodes_not_in(nodes, inodes);
-      r.nodes_extra = nodes_not_in(inodes, nodes);
+  }
+  auto t5 = Clock::now();
+  r.inexact_link_seconds = std::chrono::duration<double>(t5 - t4).count();
+  for (std::size_t v = 0; v < inexact_views.size(); ++v) {
+    if (!inexact_views[v]) {
+      ++r.inexact_violations;
+      r.inexact_differing += polygons;
+      continue;
     }
-
-    // The same links with the predicates in double
-    PointViewer inexact(sk, Predicates::inexact);
-    auto t4 = Clock::now();
-    std::vector<std::optional<PointView>> inexact_views;
-    for (std::size_t v = 0; v < sk.vertices().size(); ++v) {
+    r.inexact_violations += check_point_view(inexact, *inexact_views[v]).size();
+    for (std::size_t q = 0; q < polygons; ++q) {
+      std::vector<ChainSegment> want = canonical_chain(viewer.visible_region(views[v], static_cast<int>(q)).point_loops());
       try {
-        inexact_views.push_back(inexact.view(sk.point(static_cast<int>(v))));
-      } catch (const std::logic_error&) {
-        inexact_views.emplace_back(); // the view itself failed: one violation
-      }
-    }
-    auto t5 = Clock::now();
-    r.inexact_link_seconds = std::chrono::duration<double>(t5 - t4).count();
-    for (std::size_t v = 0; v < inexact_views.size(); ++v) {
-      if (!inexact_views[v]) {
-        ++r.inexact_violations;
-        r.inexact_differing += scene.polygons.size();
-        continue;
-      }
-      r.inexact_violations += check_point_view(inexact, *inexact_views[v]).size();
-      for (std::size_t q = 0; q < scene.polygons.size(); ++q) {
-        std::vector<ChainSegment> want = canonical_chain(viewer.visible_region(views[v], static_cast<int>(q)).point_loops());
-        try {
-          if (canonical_chain(inexact.visible_region(*inexact_views[v], static_cast<int>(q)).point_loops()) != want)
-            ++r.inexact_differing;
-        } catch (const std::logic_error&) {
+        if (canonical_chain(inexact.visible_region(*inexact_views[v], static_cast<int>(q)).point_loops()) != want)
           ++r.inexact_differing;
-        }
+      } catch (const std::logic_error&) {
+        ++r.inexact_differing;
       }
     }
-    rows.push_back(r);
-    if (!o.json)
-      std::cerr << "penumbra bench skeleton: " << copies << " room(s): nodes " << r.node_seconds << " s, arcs "
-                << r.arc_seconds << " s, links "
-                << r.link_seconds << " s\n";
   }
+}
 
-  std::ostringstream csv;
-  csv << "copies,polygons,vertices,edges,nodes,node_seconds,vv_seconds,face_seconds,vee_seconds,e4_seconds,node_bytes,"
-         "global_arcs,arcs_ev,arcs_eee,arcs_fv,arcs_fe,arc_seconds,arc_bytes,gaps,ev_arcs,vertex_polygon_links,link_seconds,link_bytes,violations,inexact_link_seconds,inexact_violations,"
-         "inexact_differing_regions,inexact_nodes,nodes_missing,nodes_extra,inexact_node_seconds,inexact_node_bytes,"
-         "inexact_arcs,inexact_arc_seconds,inexact_arc_bytes,inexact_skeleton_violations,inexact_gaps\n";
-  for (const Row& r : rows)
-    csv << r.copies << ',' << r.polygons << ',' << r.vertices << ',' << r.edges << ',' << r.nodes << ','
-        << r.node_seconds << ',' << r.node_phase[0] << ',' << r.node_phase[1] << ',' << r.node_phase[2] << ','
-        << r.node_phase[3] << ',' << r.node_bytes << ',' << r.global_arcs << ',' << r.arc_types[0] << ','
-        << r.arc_types[1] << ',' << r.arc_types[2] << ',' << r.arc_types[3] << ',' << r.arc_seconds << ','
-        << r.arc_bytes << ',' << r.gaps << ',' << r.arcs << ',' << r.links << ',' << r.link_seconds << ','
-        << r.link_bytes << ',' << r.violations << ',' << r.inexact_link_seconds << ',' << r.inexact_violations << ','
-        << r.inexact_differing << ',' << r.inexact_nodes << ',' << r.nodes_missing << ',' << r.nodes_extra << ','
-        << r.inexact_node_seconds << ',' << r.inexact_node_bytes << ',' << r.inexact_arcs << ','
-        << r.inexact_arc_seconds << ',' << r.inexact_arc_bytes << ',' << r.inexact_skeleton_violations << ','
-        << r.inexact_gaps << '\n';
-  write_text_file(o.out + "/bench_skeleton.csv", csv.str());
-  LogLogPlot plot;
-  plot.title = "Visibility Skeleton of replicated furnished rooms: memory";
-  plot.x_label = "rooms";
-  plot.y_label = "heap bytes";
-  PlotSeries node_series{"nodes", {}, {}, true}, link_series{"vertex links (EV arcs)", {}, {}, true},
-      arc_series{"arcs (pair trees)", {}, {}, true};
-  for (const Row& r : rows) {
-    arc_series.x.push_back(r.copies);
-    arc_series.y.push_back(static_cast<double>(r.arc_bytes));
-    node_series.x.push_back(r.copies);
-    node_series.y.push_back(static_cast<double>(r.node_bytes));
-    link_series.x.push_back(r.copies);
-    link_series.y.push_back(static_cast<double>(r.link_bytes));
-  }
-  plot.series = {node_series, arc_series, link_series};
-  write_text_file(o.out + "/bench_skeleton_memory.svg", plot.to_svg());
+void write_csv(const std::vector<Row>& rows, const std::string& out) {
+std::ostringstream csv;
+csv << "copies,polygons,vertices,edges,nodes,node_seconds,vv_seconds,face_seconds,vee_seconds,e4_seconds,node_bytes,"
+       "global_arcs,arcs_ev,arcs_eee,arcs_fv,arcs_fe,arc_seconds,arc_bytes,gaps,ev_arcs,vertex_polygon_links,link_seconds,link_bytes,violations,inexact_link_seconds,inexact_violations,"
+       "inexact_differing_regions,inexact_nodes,nodes_missing,nodes_extra,inexact_node_seconds,inexact_node_bytes,"
+       "inexact_arcs,inexact_arc_seconds,inexact_arc_bytes,inexact_skeleton_violations,inexact_gaps\n";
+for (const Row& r : rows)
+  csv << r.copies << ',' << r.polygons << ',' << r.vertices << ',' << r.edges << ',' << r.nodes << ','
+      << r.node_seconds << ',' << r.node_phase[0] << ',' << r.node_phase[1] << ',' << r.node_phase[2] << ','
+      << r.node_phase[3] << ',' << r.node_bytes << ',' << r.global_arcs << ',' << r.arc_types[0] << ','
+      << r.arc_types[1] << ',' << r.arc_types[2] << ',' << r.arc_types[3] << ',' << r.arc_seconds << ','
+      << r.arc_bytes << ',' << r.gaps << ',' << r.arcs << ',' << r.links << ',' << r.link_seconds << ','
+      << r.link_bytes << ',' << r.violations << ',' << r.inexact_link_seconds << ',' << r.inexact_violations << ','
+      << r.inexact_differing << ',' << r.inexact_nodes << ',' << r.nodes_missing << ',' << r.nodes_extra << ','
+      << r.inexact_node_seconds << ',' << r.inexact_node_bytes << ',' << r.inexact_arcs << ','
+      << r.inexact_arc_seconds << ',' << r.inexact_arc_bytes << ',' << r.inexact_skeleton_violations << ','
+      << r.inexact_gaps << '\n';
+write_text_file(out + "/bench_skeleton.csv", csv.str());
+}
 
-  if (o.json) {
+void write_memory_plot(const std::vector<Row>& rows, const std::string& out) {
+LogLogPlot plot;
+plot.title = "Visibility Skeleton of replicated furnished rooms: memory";
+plot.x_label = "rooms";
+plot.y_label = "heap bytes";
+PlotSeries node_series{"nodes", {}, {}, true}, link_series{"vertex links (EV arcs)", {}, {}, true},
+    arc_series{"arcs (pair trees)", {}, {}, true};
+for (const Row& r : rows) {
+  arc_series.x.push_back(r.copies);
+  arc_series.y.push_back(static_cast<double>(r.arc_bytes));
+  node_series.x.push_back(r.copies);
+  node_series.y.push_back(static_cast<double>(r.node_bytes));
+  link_series.x.push_back(r.copies);
+  link_series.y.push_back(static_cast<double>(r.link_bytes));
+}
+plot.series = {node_series, arc_series, link_series};
+write_text_file(out + "/bench_skeleton_memory.svg", plot.to_svg());
+
+}
+
+void print_json(const std::vector<Row>& rows) {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
     for (const Row& r : rows)
       j.push_back({{"copies", r.copies},
@@ -276,8 +258,9 @@ int bench_skeleton(const BenchOptions& o) {
                                 {"skeleton_violations", r.inexact_skeleton_violations},
                                 {"gaps", r.inexact_gaps}}}});
     std::cout << j.dump(2) << '\n';
-    return 0;
-  }
+}
+
+void print_tables(const BenchOptions& o, const std::vector<Row>& rows) {
   std::cout << "penumbra bench skeleton: " << (o.scene.empty() ? std::string("the furnished room") : o.scene)
             << " replicated (memory: heap growth)\n\n"
             << "| rooms | polygons | vertices | edges | nodes | node s (VV / face / VEE / E4) | node bytes "
@@ -305,6 +288,44 @@ int bench_skeleton(const BenchOptions& o) {
               << r.node_seconds / r.inexact_node_seconds << " | " << r.inexact_node_bytes << " | " << r.inexact_arcs
               << " | " << r.inexact_arc_seconds << " | " << r.inexact_skeleton_violations << " | " << r.inexact_gaps
               << " |\n";
+}
+
+} // namespace
+
+int bench_skeleton(const BenchOptions& o) {
+  std::vector<int> sizes = parse_copies(o.copies);
+  const Scene room = o.scene.empty() ? furnished_room() : load_scene(o.scene);
+  // Copies side by side along x, one unit apart
+  Rational lo = room.vertices.front().x, hi = lo;
+  for (const Point_3& p : room.vertices) {
+    if (p.x < lo) lo = p.x;
+    if (p.x > hi) hi = p.x;
+  }
+  const Vector_3 step{hi - lo + 1, 0, 0};
+  std::vector<Row> rows;
+  for (int copies : sizes) {
+    Row r;
+    r.copies = copies;
+    Scene scene = replicate(room, copies, step);
+    Skeleton skeleton(scene);
+    r.polygons = scene.polygons.size();
+    r.vertices = skeleton.skeleton_scene().vertices().size();
+    r.edges = skeleton.skeleton_scene().edges().size();
+    const std::vector<PointView> views = measure_exact(r, skeleton);
+    measure_inexact_skeleton(r, scene, skeleton.nodes());
+    measure_inexact_links(r, skeleton, views);
+    rows.push_back(r);
+    if (!o.json)
+      std::cerr << "penumbra bench skeleton: " << copies << " room(s): nodes " << r.node_seconds << " s, arcs "
+                << r.arc_seconds << " s, links " << r.link_seconds << " s\n";
+  }
+  write_csv(rows, o.out);
+  write_memory_plot(rows, o.out);
+  if (o.json) {
+    print_json(rows);
+    return 0;
+  }
+  print_tables(o, rows);
   std::cout << "\nwrote " << o.out << "/bench_skeleton.csv and " << o.out << "/bench_skeleton_memory.svg\n";
   return 0;
 }

@@ -3,12 +3,8 @@
 // from the Visibility Skeleton's arcs (skeleton/events.hpp).
 #include "commands.hpp"
 
-#include "penumbra/scene/adjacency.hpp"
-#include "penumbra/scene/contacts.hpp"
 #include "penumbra/scene/load.hpp"
-#include "penumbra/skeleton/events.hpp"
-#include "penumbra/skeleton/node_finder.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/skeleton.hpp"
 #include "penumbra/view/visible_region.hpp"
 
 #include <nlohmann/json.hpp>
@@ -135,11 +131,11 @@ int run_events(const EventsOptions& o) {
   std::vector<int> sources = polygon("--source", o.source), receivers = polygon("--receiver", o.receiver);
   if (o.source == o.receiver) bad_option("events", "--receiver", "is the source: a polygon casts no events on itself");
 
-  Adjacency adjacency = Adjacency::build(scene);
-  SkeletonScene sk(scene, adjacency);
-  SkeletonNodes nodes = SkeletonNodes::find(sk);
+  Skeleton skeleton(scene);
+  const SkeletonScene& sk = skeleton.skeleton_scene();
+  const SkeletonNodes& nodes = skeleton.nodes();
   ExactViewer viewer(scene);
-  EventFinder finder(sk, nodes, viewer, find_contacts(scene));
+  EventFinder finder = skeleton.events(viewer);
 
   nlohmann::ordered_json all = nlohmann::ordered_json::array();
   for (int s : sources)

@@ -6,10 +6,9 @@
 #include "penumbra/formfactor/internal/contour_impl.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/view/shaft.hpp"
-#include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/point_location.hpp"
 #include "penumbra/scene/scene.hpp"
-#include "penumbra/skeleton/point_view.hpp"
+#include "penumbra/skeleton/skeleton.hpp"
 
 #include <charconv>
 #include <chrono>
@@ -44,31 +43,19 @@ std::string FormFactorMethod::name() const {
   return "?";
 }
 
-struct FormFactorQueries::Skeleton {
-  Adjacency adjacency;
-  std::unique_ptr<SkeletonScene> scene;
-  std::unique_ptr<PointViewer> viewer;
-};
-
 FormFactorQueries::FormFactorQueries(const Scene& scene) : m_scene(&scene), m_viewer(scene) {}
 FormFactorQueries::~FormFactorQueries() = default;
 
-const FormFactorQueries::Skeleton& FormFactorQueries::skeleton() const {
-  if (!m_skeleton) {
-    auto s = std::make_unique<Skeleton>();
-    s->adjacency = Adjacency::build(*m_scene);
-    s->scene = std::make_unique<SkeletonScene>(*m_scene, s->adjacency);
-    s->viewer = std::make_unique<PointViewer>(*s->scene);
-    m_skeleton = std::move(s);
-  }
-  return *m_skeleton;
+PointViewer& FormFactorQueries::point_viewer() const {
+  if (!m_skeleton) m_skeleton = std::make_unique<Skeleton>(*m_scene);
+  return m_skeleton->point_viewer();
 }
 
 std::vector<VisibleRegion> FormFactorQueries::skeleton_regions(int source_number, const Point_3& p) const {
-  const Skeleton& sk = skeleton();
-  PointView view = sk.viewer->view(p);
+  PointViewer& viewer = point_viewer();
+  PointView view = viewer.view(p);
   std::vector<VisibleRegion> out;
-  for (int part : parts_of(source_number)) out.push_back(sk.viewer->visible_region(view, part));
+  for (int part : parts_of(source_number)) out.push_back(viewer.visible_region(view, part));
   return out;
 }
 
@@ -195,14 +182,14 @@ PointFormFactor FormFactorQueries::evaluate(int source_number, const ReceiverPoi
   } else {
     // The contour formula over each part's visible region (or the whole part)
     std::optional<PointView> skeleton_view;
-    if (method.kind == FormFactorMethod::Kind::skeleton) skeleton_view = skeleton().viewer->view(at.p);
+    if (method.kind == FormFactorMethod::Kind::skeleton) skeleton_view = point_viewer().view(at.p);
     for (int part : parts) {
       const Polygon& poly = m_scene->polygons[static_cast<std::size_t>(part)];
       Region3 region;
       region.plane_point = m_scene->vertices[static_cast<std::size_t>(poly.vertices[0])];
       region.normal = poly.normal;
       if (method.kind == FormFactorMethod::Kind::exact || method.kind == FormFactorMethod::Kind::skeleton) {
-        VisibleRegion view = skeleton_view ? skeleton().viewer->visible_region(*skeleton_view, part)
+        VisibleRegion view = skeleton_view ? point_viewer().visible_region(*skeleton_view, part)
                                            : m_viewer.visible_region(part, at.p);
         if (skeleton_view) {
           auto it = skeleton_view->arcs_of.find(part);

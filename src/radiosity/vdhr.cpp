@@ -12,7 +12,7 @@
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/contacts.hpp"
 #include "penumbra/scene/point_location.hpp"
-#include "penumbra/skeleton/pairs.hpp"
+#include "penumbra/skeleton/skeleton.hpp"
 #include "penumbra/view/double_view.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/visible_region.hpp"
@@ -233,14 +233,11 @@ private:
   /// The Visibility Skeleton's nodes and the pair query read off them (paper sec. 4.1): which
   /// polygon pairs no line joins, so that they get no link.
   void find_visible_pairs() {
-    Adjacency adjacency = Adjacency::build(m_scene);
-    SkeletonScene skeleton(m_scene, adjacency);
-    NodeFinderOptions finder;
-    finder.threads = static_cast<unsigned>(m_o.threads);
-    if (m_o.inexact) finder.predicates = Predicates::inexact;
-    SkeletonNodes nodes = SkeletonNodes::find(skeleton, finder);
-    m_stats.skeleton_nodes = nodes.nodes().size();
-    m_pairs = VisiblePairs::build(skeleton, nodes, m_contacts);
+    Skeleton skeleton(m_scene, SkeletonOptions{m_o.inexact ? Predicates::inexact : Predicates::exact,
+                                               static_cast<unsigned>(m_o.threads)},
+                      m_contacts);
+    m_stats.skeleton_nodes = skeleton.nodes().nodes().size();
+    m_pairs = skeleton.visible_pairs();
   }
 
   /// Where two polygons touch, the radiosity of each may jump (paper sec. 7.1: a box on a floor

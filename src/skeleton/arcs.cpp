@@ -2,7 +2,7 @@
 
 #include "penumbra/exact/plucker.hpp"
 #include "penumbra/skeleton/internal/trace_refs.hpp"
-#include "penumbra/skeleton/line_trace.hpp"
+#include "penumbra/skeleton/internal/line_trace.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -5,7 +5,7 @@
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/point_location.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 #include "penumbra/view/element.hpp"
 #include "penumbra/view/visible_region.hpp"
 

@@ -1,7 +1,7 @@
-#include "penumbra/skeleton/line_trace.hpp"
+#include "penumbra/skeleton/internal/line_trace.hpp"
 
 #include "penumbra/skeleton/internal/face_location.hpp"
-#include "penumbra/skeleton/tangency.hpp"
+#include "penumbra/skeleton/internal/tangency.hpp"
 
 #include <algorithm>
 #include <limits>

@@ -5,8 +5,8 @@
 #include "penumbra/exact/lines_through_four.hpp"
 #include "penumbra/exact/plucker.hpp"
 #include "penumbra/skeleton/internal/trace_refs.hpp"
-#include "penumbra/skeleton/line_trace.hpp"
-#include "penumbra/skeleton/tangency.hpp"
+#include "penumbra/skeleton/internal/line_trace.hpp"
+#include "penumbra/skeleton/internal/tangency.hpp"
 
 #include <algorithm>
 #include <chrono>

@@ -308,111 +308,159 @@ PointViewer::PointViewer(const SkeletonScene& scene, Predicates predicates)
   for (const Segment& seg : m_segments) m_segments_d.push_back({to_doubles(seg.a), to_doubles(seg.b)});
 }
 
-PointView PointViewer::view(const Point_3& P) const {
-  const SkeletonScene& s = *m_scene;
-  const std::vector<SkeletonFace>& faces = s.faces();
+namespace {
+
+using Double3 = std::array<double, 3>;
+using Plane2 = std::pair<Rational, Rational>;
+
+double dot_d(const Double3& a, const Double3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+Double3 sub_d(const Double3& a, const Double3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+int sign_d(double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; }
+
+/// A segment's directions from P in a swath plane, counter-clockwise, less than a half turn.
+struct Span {
+  Plane2 from, to;
+  int segment;
+};
+
+/// A candidate node direction in a swath plane and its 2D coordinates.
+struct Dir {
+  Vector_3 d;
+  Plane2 xy;
+};
+
+/// 2D coordinates in a swath plane: exact, or (inexact mode) computed in double.
+struct PlaneCoords {
+  PlaneFrame frame;
+  bool inexact = false;
+  Double3 b1d{}, b2d{};
+  Plane2 of(const Vector_3& d) const {
+    if (!inexact) return frame.of(d);
+    Double3 dd = to_doubles(d);
+    return Plane2{Rational(dot_d(dd, b1d)), Rational(dot_d(dd, b2d))};
+  }
+};
+
+} // namespace
+
+/// One view's work (paper sec. 4.2.1): the faces' offsets and sides seen from P, then for each
+/// swath plane (a plane through P and a segment) its candidate node directions, and for each
+/// interval between two of them that some segment spans one traced line, whose first contacts on
+/// the plane's two sides are the arc's extremities.
+struct PointViewer::Trace {
+  const PointViewer& viewer;
+  const SkeletonScene& s;
+  const Point_3& P;
+  const bool inexact;
+  const Double3 pd;
+  std::vector<int> front;         ///< per face: +1 when P sees its front
+  std::vector<Rational> offset;   ///< n·(origin - P)
+  std::vector<double> offset_d;   ///< the same in double
+  std::vector<Double3> normal_d;
+  std::vector<int> all_faces;
+  bool use_bvh = false;           ///< P within the scene's extent: trace with the BVH
   PointView out;
-  out.viewpoint = P;
 
-  const bool inexact = m_predicates == Predicates::inexact;
-  auto ddot = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-  };
-  auto dsub = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
-    return std::array<double, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]};
-  };
-  auto dsign = [](double v) { return v > 0 ? 1 : v < 0 ? -1 : 0; };
-  const std::array<double, 3> pd = to_doubles(P);
-  std::vector<int> front(faces.size());
-  std::vector<Rational> offset(faces.size()); // n·(origin - P)
-  std::vector<double> offset_d(faces.size());
-  std::vector<std::array<double, 3>> normal_d(faces.size());
-  for (std::size_t f = 0; f < faces.size(); ++f) {
-    offset[f] = dot(faces[f].normal, faces[f].origin - P);
-    normal_d[f] = to_doubles(faces[f].normal);
-    offset_d[f] = ddot(normal_d[f], dsub(to_doubles(faces[f].origin), pd));
-    // Light is one-sided about the polygon's own normal (a hollow shell's faces are reversed)
-    front[f] = (inexact ? -dsign(offset_d[f]) : -sign(offset[f])) * (faces[f].reversed ? -1 : 1);
-  }
-  std::vector<int> all_faces(faces.size());
-  for (std::size_t f = 0; f < faces.size(); ++f) all_faces[f] = static_cast<int>(f);
-  std::array<double, 3> c = s.centre();
-  double dist2 = 0;
-  for (int k = 0; k < 3; ++k) dist2 += (pd[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]) *
-                                      (pd[static_cast<std::size_t>(k)] - c[static_cast<std::size_t>(k)]);
-  bool use_bvh = dist2 <= s.extent() * s.extent();
-
-  // Swath planes: one per plane through P and a segment
-  std::map<Vector_3, std::vector<int>, LessVector> planes;
-  for (std::size_t i = 0; i < m_segments.size(); ++i) {
-    Vector_3 m = cross(m_segments[i].a - P, m_segments[i].b - P);
-    if (m.is_zero()) continue; // P on the segment's line: its lines through P are one line
-    planes[canonical_line(m)].push_back(static_cast<int>(i));
+  Trace(const PointViewer& v, const Point_3& p)
+      : viewer(v), s(*v.m_scene), P(p), inexact(v.m_predicates == Predicates::inexact), pd(to_doubles(p)) {
+    const std::vector<SkeletonFace>& faces = s.faces();
+    out.viewpoint = P;
+    front.resize(faces.size());
+    offset.resize(faces.size());
+    offset_d.resize(faces.size());
+    normal_d.resize(faces.size());
+    for (std::size_t f = 0; f < faces.size(); ++f) {
+      offset[f] = dot(faces[f].normal, faces[f].origin - P);
+      normal_d[f] = to_doubles(faces[f].normal);
+      offset_d[f] = dot_d(normal_d[f], sub_d(to_doubles(faces[f].origin), pd));
+      // Light is one-sided about the polygon's own normal (a hollow shell's faces are reversed)
+      front[f] = (inexact ? -sign_d(offset_d[f]) : -sign(offset[f])) * (faces[f].reversed ? -1 : 1);
+      all_faces.push_back(static_cast<int>(f));
+    }
+    const Double3 c = s.centre();
+    double dist2 = 0;
+    for (std::size_t k = 0; k < 3; ++k) dist2 += (pd[k] - c[k]) * (pd[k] - c[k]);
+    use_bvh = dist2 <= s.extent() * s.extent();
   }
 
-  for (const auto& [m, group] : planes) {
+  /// The swath planes: one per plane through P and a segment, with the segments in it.
+  std::map<Vector_3, std::vector<int>, LessVector> swath_planes() const {
+    std::map<Vector_3, std::vector<int>, LessVector> planes;
+    for (std::size_t i = 0; i < viewer.m_segments.size(); ++i) {
+      Vector_3 m = cross(viewer.m_segments[i].a - P, viewer.m_segments[i].b - P);
+      if (m.is_zero()) continue; // P on the segment's line: its lines through P are one line
+      planes[canonical_line(m)].push_back(static_cast<int>(i));
+    }
+    return planes;
+  }
+
+  void plane(const Vector_3& m, const std::vector<int>& group) {
     ++out.planes;
-    PlaneFrame frame;
-    frame.b1 = m_segments[static_cast<std::size_t>(group[0])].a - P;
-    if (frame.b1.is_zero()) frame.b1 = m_segments[static_cast<std::size_t>(group[0])].b - P;
-    frame.b2 = cross(m, frame.b1);
-    const std::array<double, 3> b1d = to_doubles(frame.b1), b2d = to_doubles(frame.b2);
-    // In inexact mode directions are ordered by coordinates computed in double
-    auto xy_of = [&](const Vector_3& d) {
-      if (!inexact) return frame.of(d);
-      std::array<double, 3> dd = to_doubles(d);
-      return std::pair<Rational, Rational>{Rational(ddot(dd, b1d)), Rational(ddot(dd, b2d))};
-    };
-
-    // Spans of the plane's segments, counter-clockwise, less than a half turn
-    struct Span {
-      std::pair<Rational, Rational> from, to;
-      int segment;
-    };
+    PlaneCoords coords;
+    coords.inexact = inexact;
+    coords.frame.b1 = viewer.m_segments[static_cast<std::size_t>(group[0])].a - P;
+    if (coords.frame.b1.is_zero()) coords.frame.b1 = viewer.m_segments[static_cast<std::size_t>(group[0])].b - P;
+    coords.frame.b2 = cross(m, coords.frame.b1);
+    coords.b1d = to_doubles(coords.frame.b1);
+    coords.b2d = to_doubles(coords.frame.b2);
     std::vector<Span> spans;
     for (int g : group) {
-      const Segment& seg = m_segments[static_cast<std::size_t>(g)];
-      std::pair<Rational, Rational> a = xy_of(seg.a - P), b = xy_of(seg.b - P);
+      const Segment& seg = viewer.m_segments[static_cast<std::size_t>(g)];
+      Plane2 a = coords.of(seg.a - P), b = coords.of(seg.b - P);
       if (sgn(cross2(a, b)) < 0) std::swap(a, b);
       spans.push_back({a, b, g});
     }
-    auto in_closed_span = [&](const std::pair<Rational, Rational>& d) {
+    const std::vector<Dir> dirs = directions(m, coords, spans);
+    if (dirs.size() < 2) return;
+    for (std::size_t k = 0; k < dirs.size(); ++k) {
+      const Dir &d1 = dirs[k], &d2 = dirs[(k + 1) % dirs.size()];
+      if (sgn(cross2(d1.xy, d2.xy)) <= 0) continue; // a half turn or more: no span holds it
+      Vector_3 mid = d1.d + d2.d;
+      Plane2 mxy = coords.of(mid);
+      std::vector<int> arc_edges;
+      for (const Span& sp : spans)
+        if (sgn(cross2(sp.from, mxy)) > 0 && sgn(cross2(mxy, sp.to)) > 0)
+          arc_edges.push_back(viewer.m_segments[static_cast<std::size_t>(sp.segment)].id);
+      if (arc_edges.empty()) continue;
+      add_arc(m, d1.d, d2.d, std::move(arc_edges), contacts_along(m, mid));
+    }
+  }
+
+  /// Candidate node directions in the plane of normal m, in angular order, each once: the points
+  /// in the plane and where segments pierce it, within the closed span of some segment.
+  std::vector<Dir> directions(const Vector_3& m, const PlaneCoords& coords, const std::vector<Span>& spans) const {
+    auto in_closed_span = [&](const Plane2& d) {
       for (const Span& sp : spans)
         if (sgn(cross2(sp.from, d)) >= 0 && sgn(cross2(d, sp.to)) >= 0) return true;
       return false;
     };
-
-    // Candidate node directions: points in the plane, points where segments pierce it
-    struct Dir {
-      Vector_3 d;
-      std::pair<Rational, Rational> xy;
-    };
     std::vector<Dir> dirs;
     auto consider = [&](const Vector_3& d) {
       if (d.is_zero()) return; // a segment through P: its lines through P are in every plane
-      std::pair<Rational, Rational> xy = xy_of(d);
+      Plane2 xy = coords.of(d);
       if (in_closed_span(xy)) dirs.push_back({d, std::move(xy)});
     };
-    std::array<double, 3> md = to_doubles(m);
-    for (std::size_t i = 0; i < m_points.size(); ++i) {
+    const Double3 md = to_doubles(m);
+    for (std::size_t i = 0; i < viewer.m_points.size(); ++i) {
       if (inexact) {
-        if (ddot(md, dsub(m_points_d[i], pd)) == 0) consider(m_points[i] - P);
+        if (dot_d(md, sub_d(viewer.m_points_d[i], pd)) == 0) consider(viewer.m_points[i] - P);
         continue;
       }
-      if (filtered_sign(md, m_points_d[i], pd) != 2) continue; // off the plane
-      Vector_3 w = m_points[i] - P;
+      if (filtered_sign(md, viewer.m_points_d[i], pd) != 2) continue; // off the plane
+      Vector_3 w = viewer.m_points[i] - P;
       if (!w.is_zero() && sign(dot(m, w)) == 0) consider(w);
     }
-    for (std::size_t i = 0; i < m_segments.size(); ++i) {
-      const Segment& seg = m_segments[i];
+    for (std::size_t i = 0; i < viewer.m_segments.size(); ++i) {
+      const Segment& seg = viewer.m_segments[i];
+      const auto& ends_d = viewer.m_segments_d[i];
       Rational sa, sb;
       if (inexact) {
-        if (dsign(ddot(md, dsub(m_segments_d[i][0], pd))) * dsign(ddot(md, dsub(m_segments_d[i][1], pd))) >= 0) continue;
+        if (sign_d(dot_d(md, sub_d(ends_d[0], pd))) * sign_d(dot_d(md, sub_d(ends_d[1], pd))) >= 0) continue;
         sa = dot(m, seg.a - P);
         sb = dot(m, seg.b - P);
         if (sa == sb) continue;
       } else {
-        int fa = filtered_sign(md, m_segments_d[i][0], pd), fb = filtered_sign(md, m_segments_d[i][1], pd);
+        int fa = filtered_sign(md, ends_d[0], pd), fb = filtered_sign(md, ends_d[1], pd);
         if (fa != 2 && fb != 2 && fa * fb > 0) continue; // both ends strictly on one side
         sa = dot(m, seg.a - P);
         sb = dot(m, seg.b - P);
@@ -431,107 +479,109 @@ PointView PointViewer::view(const Point_3& P) const {
       return sgn(cross2(a.xy, b.xy)) == 0 && sgn(a.xy.first * b.xy.first + a.xy.second * b.xy.second) > 0;
     };
     dirs.erase(std::unique(dirs.begin(), dirs.end(), same_direction), dirs.end());
-    if (dirs.size() < 2) continue;
+    return dirs;
+  }
 
-    for (std::size_t k = 0; k < dirs.size(); ++k) {
-      const Dir &d1 = dirs[k], &d2 = dirs[(k + 1) % dirs.size()];
-      if (sgn(cross2(d1.xy, d2.xy)) <= 0) continue; // a half turn or more: no span holds it
-      Vector_3 mid = d1.d + d2.d;
-      std::pair<Rational, Rational> mxy = xy_of(mid);
-      std::vector<int> arc_edges;
-      for (const Span& sp : spans)
-        if (sgn(cross2(sp.from, mxy)) > 0 && sgn(cross2(mxy, sp.to)) > 0)
-          arc_edges.push_back(m_segments[static_cast<std::size_t>(sp.segment)].id);
-      if (arc_edges.empty()) continue;
-
-      // Trace the line through P along mid
-      ++out.lines_traced;
-      std::vector<Contact> contacts;
-      std::vector<int> near;
-      if (use_bvh) near = s.faces_near_line(pd, to_doubles(mid));
-      const std::vector<int>& candidates = use_bvh ? near : all_faces;
-      for (int f : candidates) {
-        const SkeletonFace& face = faces[static_cast<std::size_t>(f)];
-        std::size_t fi = static_cast<std::size_t>(f);
-        double nd_d = 0, t_d = 0;
-        if (inexact) {
-          nd_d = ddot(normal_d[fi], to_doubles(mid));
-          if (offset_d[fi] == 0 || nd_d == 0) continue;
-          t_d = offset_d[fi] / nd_d;
-          if (t_d <= 0) continue;
-        }
-        if (sign(offset[fi]) == 0) continue; // plane through P: meets its lines only at P
-        Rational nd = dot(face.normal, mid);
-        if (sign(nd) == 0) continue;
-        Rational t = offset[fi] / nd;
-        if (!inexact && sign(t) <= 0) continue;
-        Point_3 x = P + t * mid;
-        Location loc = locate_in_face(s, face, x);
-        if (loc.kind == Location::Kind::outside) continue;
-        // Both cases below cannot happen with exact predicates (the line would be a node); with
-        // inexact ones they do, and the contact is dropped and counted
-        if (loc.kind == Location::Kind::on_vertex) {
-          if (!inexact)
-            throw std::logic_error("point view: a traced line passes through a vertex of polygon " + std::to_string(f));
+  /// The faces the line through P along `mid` (in the plane of normal m) meets ahead of P, and the
+  /// sides of the plane on which nearby lines meet them too.
+  std::vector<Contact> contacts_along(const Vector_3& m, const Vector_3& mid) {
+    const std::vector<SkeletonFace>& faces = s.faces();
+    ++out.lines_traced;
+    std::vector<Contact> contacts;
+    std::vector<int> near;
+    if (use_bvh) near = s.faces_near_line(pd, to_doubles(mid));
+    const std::vector<int>& candidates = use_bvh ? near : all_faces;
+    const Double3 md = to_doubles(m);
+    for (int f : candidates) {
+      const SkeletonFace& face = faces[static_cast<std::size_t>(f)];
+      std::size_t fi = static_cast<std::size_t>(f);
+      double nd_d = 0, t_d = 0;
+      if (inexact) {
+        nd_d = dot_d(normal_d[fi], to_doubles(mid));
+        if (offset_d[fi] == 0 || nd_d == 0) continue;
+        t_d = offset_d[fi] / nd_d;
+        if (t_d <= 0) continue;
+      }
+      if (sign(offset[fi]) == 0) continue; // plane through P: meets its lines only at P
+      Rational nd = dot(face.normal, mid);
+      if (sign(nd) == 0) continue;
+      Rational t = offset[fi] / nd;
+      if (!inexact && sign(t) <= 0) continue;
+      Point_3 x = P + t * mid;
+      Location loc = locate_in_face(s, face, x);
+      if (loc.kind == Location::Kind::outside) continue;
+      // Both cases below cannot happen with exact predicates (the line would be a node); with
+      // inexact ones they do, and the contact is dropped and counted
+      if (loc.kind == Location::Kind::on_vertex) {
+        if (!inexact)
+          throw std::logic_error("point view: a traced line passes through a vertex of polygon " + std::to_string(f));
+        ++out.inconsistencies;
+        continue;
+      }
+      unsigned sides = 3;
+      if (loc.kind == Location::Kind::on_edge) {
+        // The side lies in the plane (else it pierces it, a node): the face reaches one side only,
+        // the one its interior lies on next to that side (left of it about the face's normal)
+        std::size_t i = static_cast<std::size_t>(loc.index);
+        const Point_3 &a = s.point(face.vertices[i]), &b = s.point(face.vertices[(i + 1) % face.vertices.size()]);
+        int inward = sign(dot(m, cross(face.normal, b - a)));
+        if (inward == 0) {
+          if (!inexact) throw std::logic_error("point view: a face seen edge-on in a swath plane");
           ++out.inconsistencies;
           continue;
         }
-        unsigned sides = 3;
-        if (loc.kind == Location::Kind::on_edge) {
-          // The side lies in the plane (else it pierces it, a node): the face reaches one side only,
-          // the one its interior lies on next to that side (left of it about the face's normal)
-          std::size_t i = static_cast<std::size_t>(loc.index);
-          const Point_3 &a = s.point(face.vertices[i]), &b = s.point(face.vertices[(i + 1) % face.vertices.size()]);
-          int inward = sign(dot(m, cross(face.normal, b - a)));
-          if (inward == 0) {
-            if (!inexact) throw std::logic_error("point view: a face seen edge-on in a swath plane");
-            ++out.inconsistencies;
-            continue;
-          }
-          sides = inward > 0 ? 2u : 1u;
-        }
-        Rational rate = -t * dot(face.normal, m) / nd;
-        if (inexact) { // keys in double
-          t = Rational(t_d);
-          rate = Rational(-t_d * ddot(normal_d[fi], md) / nd_d);
-        }
-        contacts.push_back({f, t, rate, sides});
+        sides = inward > 0 ? 2u : 1u;
       }
-
-      PointViewArc arc;
-      arc.plane_normal = m;
-      arc.from = d1.d;
-      arc.to = d2.d;
-      arc.edges = arc_edges;
-      std::sort(arc.edges.begin(), arc.edges.end());
-      for (int side = 0; side < 2; ++side) {
-        int side_sign = side == 0 ? -1 : 1;
-        const Contact* best = nullptr;
-        for (const Contact& ct : contacts)
-          if (ct.sides & (1u << side))
-            if (!best || compare_keys(ct, *best, side_sign) < 0) best = &ct;
-        if (!best) continue;
-        for (const Contact& ct : contacts)
-          if ((ct.sides & (1u << side)) && compare_keys(ct, *best, side_sign) == 0)
-            arc.extremities[static_cast<std::size_t>(side)].push_back(ct.polygon);
-        std::sort(arc.extremities[static_cast<std::size_t>(side)].begin(),
-                  arc.extremities[static_cast<std::size_t>(side)].end());
+      Rational rate = -t * dot(face.normal, m) / nd;
+      if (inexact) { // keys in double
+        t = Rational(t_d);
+        rate = Rational(-t_d * dot_d(normal_d[fi], md) / nd_d);
       }
-      // Polygons seen on one side only have this arc on their boundary
-      std::vector<std::pair<int, int>> bounds;
-      for (int side = 0; side < 2; ++side)
-        for (int q : arc.extremities[static_cast<std::size_t>(side)]) {
-          const std::vector<int>& other = arc.extremities[static_cast<std::size_t>(1 - side)];
-          if (front[static_cast<std::size_t>(q)] > 0 && !std::binary_search(other.begin(), other.end(), q))
-            bounds.emplace_back(q, side);
-        }
-      if (bounds.empty()) continue;
-      int index = static_cast<int>(out.arcs.size());
-      out.arcs.push_back(std::move(arc));
-      for (const auto& [q, side] : bounds) out.arcs_of[q].emplace_back(index, side);
+      contacts.push_back({f, t, rate, sides});
     }
+    return contacts;
   }
-  return out;
+
+  /// The arc from d1 to d2: its extremities (the first contacts on each side), kept when some
+  /// polygon whose front P sees is reached on one side only (the arc bounds its region).
+  void add_arc(const Vector_3& m, const Vector_3& d1, const Vector_3& d2, std::vector<int> arc_edges,
+               const std::vector<Contact>& contacts) {
+    PointViewArc arc;
+    arc.plane_normal = m;
+    arc.from = d1;
+    arc.to = d2;
+    arc.edges = std::move(arc_edges);
+    std::sort(arc.edges.begin(), arc.edges.end());
+    for (int side = 0; side < 2; ++side) {
+      int side_sign = side == 0 ? -1 : 1;
+      const Contact* best = nullptr;
+      for (const Contact& ct : contacts)
+        if (ct.sides & (1u << side))
+          if (!best || compare_keys(ct, *best, side_sign) < 0) best = &ct;
+      if (!best) continue;
+      std::vector<int>& ends = arc.extremities[static_cast<std::size_t>(side)];
+      for (const Contact& ct : contacts)
+        if ((ct.sides & (1u << side)) && compare_keys(ct, *best, side_sign) == 0) ends.push_back(ct.polygon);
+      std::sort(ends.begin(), ends.end());
+    }
+    std::vector<std::pair<int, int>> bounds;
+    for (int side = 0; side < 2; ++side)
+      for (int q : arc.extremities[static_cast<std::size_t>(side)]) {
+        const std::vector<int>& other = arc.extremities[static_cast<std::size_t>(1 - side)];
+        if (front[static_cast<std::size_t>(q)] > 0 && !std::binary_search(other.begin(), other.end(), q))
+          bounds.emplace_back(q, side);
+      }
+    if (bounds.empty()) return;
+    int index = static_cast<int>(out.arcs.size());
+    out.arcs.push_back(std::move(arc));
+    for (const auto& [q, side] : bounds) out.arcs_of[q].emplace_back(index, side);
+  }
+};
+
+PointView PointViewer::view(const Point_3& P) const {
+  Trace trace(*this, P);
+  for (const auto& [m, group] : trace.swath_planes()) trace.plane(m, group);
+  return std::move(trace.out);
 }
 
 VisibleRegion PointViewer::visible_region(const PointView& view, int source) const {

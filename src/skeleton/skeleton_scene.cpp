@@ -1,4 +1,4 @@
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/skeleton/internal/face_location.hpp"
@@ -95,10 +95,24 @@ struct SkeletonScene::Bvh {
 
 SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     : m_scene(&scene), m_bvh(std::make_unique<Bvh>()) {
-  std::size_t nv = scene.vertices.size(), nf = scene.polygons.size();
-  m_vertices.resize(nv);
+  m_vertices.resize(scene.vertices.size());
+  std::vector<std::vector<int>> edge_objects = build_edges_and_faces(adjacency);
+  find_closed();
+  find_hollow();
+  renumber_edges(edge_objects);
+  link_vertices();
+  build_fans();
+  cache_planes();
+  find_touching();
+  build_bvh();
+}
 
-  // Merge adjacency edges with the same end points across objects
+/// Edges merged from the adjacency's (the same end points across objects) and faces with their
+/// planes and sides' edges (an edge the adjacency did not list is added: robustness). Returns
+/// each edge's objects, for renumber_edges.
+std::vector<std::vector<int>> SkeletonScene::build_edges_and_faces(const Adjacency& adjacency) {
+  const Scene& scene = *m_scene;
+  const std::size_t nf = scene.polygons.size();
   std::map<std::pair<int, int>, int> edge_index;
   std::vector<std::vector<int>> edge_objects;
   for (const SceneEdge& se : adjacency.edges()) {
@@ -133,9 +147,12 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     }
     m_faces.push_back(std::move(face));
   }
-  find_closed();
-  find_hollow();
-  // Renumber edges in (v0, v1) order so that indices do not depend on adjacency's order
+  return edge_objects;
+}
+
+/// Edges renumbered in (v0, v1) order, so that indices do not depend on the adjacency's order;
+/// their faces sorted, and `touching` where the edge joins several objects.
+void SkeletonScene::renumber_edges(std::vector<std::vector<int>>& edge_objects) {
   std::vector<int> renumber(m_edges.size());
   {
     std::vector<int> perm(m_edges.size());
@@ -159,6 +176,11 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     for (SkeletonFace& face : m_faces)
       for (int& e : face.edges) e = renumber[static_cast<std::size_t>(e)];
   }
+}
+
+/// Each vertex's edges and faces.
+void SkeletonScene::link_vertices() {
+  const std::size_t nf = m_faces.size();
   for (std::size_t e = 0; e < m_edges.size(); ++e) {
     m_vertices[static_cast<std::size_t>(m_edges[e].v0)].edges.push_back(static_cast<int>(e));
     m_vertices[static_cast<std::size_t>(m_edges[e].v1)].edges.push_back(static_cast<int>(e));
@@ -166,107 +188,125 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
   for (std::size_t f = 0; f < nf; ++f)
     for (int v : m_faces[f].vertices) m_vertices[static_cast<std::size_t>(v)].faces.push_back(static_cast<int>(f));
 
-  // Fans: faces at a vertex joined through the edges at that vertex that have exactly two faces.
-  // At an edge of more faces (objects touching along it, their edges merged), an object's two
-  // faces there are joined: each object's sheet stays closed, and a line through the vertex can
-  // cross it (a chair's back standing on its seat, sharing the seat's front edge)
-  auto same_object = [&](int e, int f) {
-    std::vector<int> out;
-    for (int g : m_edges[static_cast<std::size_t>(e)].faces)
-      if (scene.polygons[static_cast<std::size_t>(g)].object == scene.polygons[static_cast<std::size_t>(f)].object)
-        out.push_back(g);
-    return out;
-  };
-  auto sheet_pairs = [&](int e) {
-    const std::vector<int>& fs = m_edges[static_cast<std::size_t>(e)].faces;
-    std::vector<std::pair<int, int>> out;
-    if (fs.size() == 2) {
-      out.emplace_back(fs[0], fs[1]);
-    } else if (fs.size() > 2) {
-      for (int f : fs) {
-        std::vector<int> mine = same_object(e, f);
-        if (mine.size() == 2 && mine[0] == f) out.emplace_back(mine[0], mine[1]);
-      }
-    }
-    return out;
-  };
-  auto closes_at = [&](int e, int f) {
-    const std::vector<int>& fs = m_edges[static_cast<std::size_t>(e)].faces;
-    return fs.size() == 2 || (fs.size() > 2 && same_object(e, f).size() == 2);
-  };
-  for (std::size_t v = 0; v < nv; ++v) {
-    SkeletonVertex& sv = m_vertices[v];
-    std::sort(sv.faces.begin(), sv.faces.end());
-    sv.faces.erase(std::unique(sv.faces.begin(), sv.faces.end()), sv.faces.end());
-    sv.faces_total = static_cast<int>(sv.faces.size());
-    std::vector<int> objects;
-    for (int f : sv.faces) objects.push_back(scene.polygons[static_cast<std::size_t>(f)].object);
-    std::sort(objects.begin(), objects.end());
-    sv.touching = std::unique(objects.begin(), objects.end()) - objects.begin() > 1;
-    std::size_t k = sv.faces.size();
-    std::vector<int> parent(k);
-    std::iota(parent.begin(), parent.end(), 0);
-    auto local = [&](int f) {
-      return static_cast<int>(std::lower_bound(sv.faces.begin(), sv.faces.end(), f) - sv.faces.begin());
-    };
-    for (int e : sv.edges)
-      for (const auto& [f, g] : sheet_pairs(e)) {
-        int a = find_root(parent, local(f)), b = find_root(parent, local(g));
-        if (a != b) parent[static_cast<std::size_t>(a)] = b;
-      }
-    std::map<int, VertexFan> fans;
-    for (std::size_t i = 0; i < k; ++i) fans[find_root(parent, static_cast<int>(i))].faces.push_back(sv.faces[i]);
-    const Point_3& p = scene.vertices[v];
-    for (auto& [root, fan] : fans) {
-      // Closed iff each face's two sides at v are edges with exactly two faces
-      fan.closed = true;
-      std::vector<int> fan_edges;
-      for (int f : fan.faces) {
-        const SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];
-        std::size_t n = face.vertices.size();
-        for (std::size_t i = 0; i < n; ++i) {
-          if (face.vertices[i] != static_cast<int>(v)) continue;
-          int before = face.edges[(i + n - 1) % n], after = face.edges[i];
-          for (int e : {before, after}) {
-            if (!closes_at(e, f)) fan.closed = false;
-            fan_edges.push_back(e);
-          }
-        }
-      }
-      std::sort(fan_edges.begin(), fan_edges.end());
-      fan_edges.erase(std::unique(fan_edges.begin(), fan_edges.end()), fan_edges.end());
-      for (int e : fan_edges) {
-        const SkeletonEdge& edge = m_edges[static_cast<std::size_t>(e)];
-        int other = edge.v0 == static_cast<int>(v) ? edge.v1 : edge.v0;
-        fan.edge_directions.push_back(scene.vertices[static_cast<std::size_t>(other)] - p);
-      }
-      if (!fan.closed) {
-        sv.fans.push_back(std::move(fan));
-        continue;
-      }
-      // Classify the closed sheet: flat, convex cone, or neither
-      bool flat = true, convex = true;
-      for (int f : fan.faces) {
-        const Vector_3& nrm = m_faces[static_cast<std::size_t>(f)].normal;
-        int side = 0;
-        for (const Vector_3& u : fan.edge_directions) {
-          int s = sgn(dot(nrm, u));
-          if (s == 0) continue;
-          flat = false;
-          if (side == 0)
-            side = s;
-          else if (side != s)
-            convex = false;
-        }
-        fan.inner_side.push_back(side);
-      }
-      fan.flat = flat;
-      fan.convex = !flat && convex;
-      if (!fan.convex) fan.inner_side.clear();
-      sv.fans.push_back(std::move(fan));
+}
+
+// Fans: faces at a vertex joined through the edges at that vertex that have exactly two faces.
+// At an edge of more faces (objects touching along it, their edges merged), an object's two faces
+// there are joined: each object's sheet stays closed, and a line through the vertex can cross it
+// (a chair's back standing on its seat, sharing the seat's front edge).
+
+std::vector<int> SkeletonScene::same_object_faces(int e, int f) const {
+  const Scene& scene = *m_scene;
+  std::vector<int> out;
+  for (int g : m_edges[static_cast<std::size_t>(e)].faces)
+    if (scene.polygons[static_cast<std::size_t>(g)].object == scene.polygons[static_cast<std::size_t>(f)].object)
+      out.push_back(g);
+  return out;
+}
+
+std::vector<std::pair<int, int>> SkeletonScene::sheet_pairs(int e) const {
+  const std::vector<int>& fs = m_edges[static_cast<std::size_t>(e)].faces;
+  std::vector<std::pair<int, int>> out;
+  if (fs.size() == 2) {
+    out.emplace_back(fs[0], fs[1]);
+  } else if (fs.size() > 2) {
+    for (int f : fs) {
+      std::vector<int> mine = same_object_faces(e, f);
+      if (mine.size() == 2 && mine[0] == f) out.emplace_back(mine[0], mine[1]);
     }
   }
+  return out;
+}
 
+bool SkeletonScene::closes_at(int e, int f) const {
+  const std::vector<int>& fs = m_edges[static_cast<std::size_t>(e)].faces;
+  return fs.size() == 2 || (fs.size() > 2 && same_object_faces(e, f).size() == 2);
+}
+
+void SkeletonScene::build_fans() {
+  for (std::size_t v = 0; v < m_vertices.size(); ++v) build_fans_at(static_cast<int>(v));
+}
+
+/// The fans of vertex v: its faces grouped by the sheets joining them, each fan closed iff each
+/// face's two sides at v close there.
+void SkeletonScene::build_fans_at(int v) {
+  const Scene& scene = *m_scene;
+  SkeletonVertex& sv = m_vertices[static_cast<std::size_t>(v)];
+  std::sort(sv.faces.begin(), sv.faces.end());
+  sv.faces.erase(std::unique(sv.faces.begin(), sv.faces.end()), sv.faces.end());
+  sv.faces_total = static_cast<int>(sv.faces.size());
+  std::vector<int> objects;
+  for (int f : sv.faces) objects.push_back(scene.polygons[static_cast<std::size_t>(f)].object);
+  std::sort(objects.begin(), objects.end());
+  sv.touching = std::unique(objects.begin(), objects.end()) - objects.begin() > 1;
+  std::size_t k = sv.faces.size();
+  std::vector<int> parent(k);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto local = [&](int f) {
+    return static_cast<int>(std::lower_bound(sv.faces.begin(), sv.faces.end(), f) - sv.faces.begin());
+  };
+  for (int e : sv.edges)
+    for (const auto& [f, g] : sheet_pairs(e)) {
+      int a = find_root(parent, local(f)), b = find_root(parent, local(g));
+      if (a != b) parent[static_cast<std::size_t>(a)] = b;
+    }
+  std::map<int, VertexFan> fans;
+  for (std::size_t i = 0; i < k; ++i) fans[find_root(parent, static_cast<int>(i))].faces.push_back(sv.faces[i]);
+  const Point_3& p = scene.vertices[static_cast<std::size_t>(v)];
+  for (auto& [root, fan] : fans) {
+    fan.closed = true;
+    std::vector<int> fan_edges;
+    for (int f : fan.faces) {
+      const SkeletonFace& face = m_faces[static_cast<std::size_t>(f)];
+      std::size_t n = face.vertices.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (face.vertices[i] != v) continue;
+        int before = face.edges[(i + n - 1) % n], after = face.edges[i];
+        for (int e : {before, after}) {
+          if (!closes_at(e, f)) fan.closed = false;
+          fan_edges.push_back(e);
+        }
+      }
+    }
+    std::sort(fan_edges.begin(), fan_edges.end());
+    fan_edges.erase(std::unique(fan_edges.begin(), fan_edges.end()), fan_edges.end());
+    for (int e : fan_edges) {
+      const SkeletonEdge& edge = m_edges[static_cast<std::size_t>(e)];
+      int other = edge.v0 == v ? edge.v1 : edge.v0;
+      fan.edge_directions.push_back(scene.vertices[static_cast<std::size_t>(other)] - p);
+    }
+    if (fan.closed) classify_closed_fan(fan);
+    sv.fans.push_back(std::move(fan));
+  }
+}
+
+/// A closed sheet is flat, a convex cone (each face keeps every edge direction on one side), or
+/// neither.
+void SkeletonScene::classify_closed_fan(VertexFan& fan) const {
+  bool flat = true, convex = true;
+  for (int f : fan.faces) {
+    const Vector_3& nrm = m_faces[static_cast<std::size_t>(f)].normal;
+    int side = 0;
+    for (const Vector_3& u : fan.edge_directions) {
+      int s = sgn(dot(nrm, u));
+      if (s == 0) continue;
+      flat = false;
+      if (side == 0)
+        side = s;
+      else if (side != s)
+        convex = false;
+    }
+    fan.inner_side.push_back(side);
+  }
+  fan.flat = flat;
+  fan.convex = !flat && convex;
+  if (!fan.convex) fan.inner_side.clear();
+}
+
+/// The double and interval copies of points and planes, and the vertices in each face's plane.
+void SkeletonScene::cache_planes() {
+  const Scene& scene = *m_scene;
+  const std::size_t nv = scene.vertices.size(), nf = scene.polygons.size();
   // Vertices in each face's plane (coplanar configurations: a light in the ceiling)
   for (const Point_3& p : scene.vertices) {
     m_point_d.push_back(internal::to_double3(p));
@@ -284,6 +324,12 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
       if (sgn(dot(m_faces[f].normal, scene.vertices[v] - m_faces[f].origin)) == 0)
         m_in_plane[f].push_back(static_cast<int>(v));
 
+}
+
+/// Vertices and edges touching another object's face.
+void SkeletonScene::find_touching() {
+  const Scene& scene = *m_scene;
+  const std::size_t nf = scene.polygons.size();
   // Contacts with another object's face: a vertex or an edge lying on it (a block's corner or
   // bottom edge on a floor) touches it, though no edge is shared (DESIGN.md sec. 4: touching)
   for (std::size_t f = 0; f < nf; ++f) {
@@ -312,6 +358,12 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
     }
   }
 
+}
+
+/// The BVH over the faces' boxes, the scene's centre, extent and line margin.
+void SkeletonScene::build_bvh() {
+  const Scene& scene = *m_scene;
+  const std::size_t nf = scene.polygons.size();
   // BVH over face boxes
   LineBox all;
   all.lo.fill(std::numeric_limits<double>::infinity());

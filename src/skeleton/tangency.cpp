@@ -1,4 +1,4 @@
-#include "penumbra/skeleton/tangency.hpp"
+#include "penumbra/skeleton/internal/tangency.hpp"
 
 #include "penumbra/skeleton/internal/exact3.hpp"
 #include "penumbra/skeleton/internal/face_location.hpp"

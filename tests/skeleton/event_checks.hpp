@@ -15,7 +15,7 @@
 #include "penumbra/scene/contacts.hpp"
 #include "penumbra/scene/point_location.hpp"
 #include "penumbra/skeleton/events.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 #include "penumbra/view/element.hpp"
 #include "penumbra/view/visible_region.hpp"
 

@@ -4,9 +4,9 @@
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/skeleton/arcs.hpp"
 #include "penumbra/skeleton/check.hpp"
-#include "penumbra/skeleton/line_trace.hpp"
+#include "penumbra/skeleton/internal/line_trace.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
-#include "penumbra/skeleton/tangency.hpp"
+#include "penumbra/skeleton/internal/tangency.hpp"
 
 #include "support/build_kind.hpp"
 #include "support/generators.hpp"

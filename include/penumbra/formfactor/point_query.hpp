@@ -23,6 +23,8 @@ namespace penumbra {
 struct Scene;
 class RayCaster;
 class ShaftCuller;
+class Skeleton;
+class PointViewer;
 
 struct FormFactorMethod {
   enum class Kind {
@@ -112,8 +114,8 @@ public:
   std::vector<UpdatedView> updated_regions(int source_number, const Point_3& p, int receiver) const;
 
 private:
-  struct Skeleton;
-  const Skeleton& skeleton() const;
+  /// The skeleton's point views, built on the first skeleton query.
+  PointViewer& point_viewer() const;
   const Scene* m_scene;
   ExactViewer m_viewer;
   mutable std::unique_ptr<Skeleton> m_skeleton;

@@ -5,7 +5,7 @@
 
 #include "penumbra/skeleton/node.hpp"
 #include "penumbra/skeleton/predicates_mode.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
 #include <array>
 #include <ostream>

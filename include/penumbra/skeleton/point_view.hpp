@@ -18,7 +18,7 @@
 
 #include "penumbra/exact/point.hpp"
 #include "penumbra/skeleton/predicates_mode.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 #include "penumbra/view/visible_region.hpp"
 
 #include <array>
@@ -94,6 +94,7 @@ public:
   VisibleRegion visible_region(int source, const Point_3& p) const { return visible_region(view(p), source); }
 
 private:
+  struct Trace; // one view's work, in steps
   struct Segment {
     Point_3 a, b;
     std::vector<int> faces;

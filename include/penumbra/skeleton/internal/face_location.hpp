@@ -3,7 +3,7 @@
 // dropped (shared by the line trace and the point view).
 
 #include "penumbra/skeleton/internal/exact3.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
 #include <type_traits>
 

@@ -2,7 +2,7 @@
 // Reference points for the line BVH (SkeletonScene::faces_near_line): the point of a rational line
 // nearest the scene's centre and one an extent away along it. Doubles, far inside the BVH margin.
 
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
 #include <array>
 #include <cmath>

@@ -5,7 +5,7 @@
 
 #include "penumbra/exact/quadratic_number.hpp"
 #include "penumbra/skeleton/internal/exact3.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
 #include <string_view>
 

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <memory>
+#include <utility>
 #include <ostream>
 #include <vector>
 
@@ -116,8 +117,21 @@ public:
 
 private:
   struct Bvh;
+  // The constructor's steps, in order
+  std::vector<std::vector<int>> build_edges_and_faces(const Adjacency& adjacency);
   void find_closed();
   void find_hollow();
+  void renumber_edges(std::vector<std::vector<int>>& edge_objects);
+  void link_vertices();
+  void build_fans();
+  void build_fans_at(int v);
+  void classify_closed_fan(VertexFan& fan) const;
+  std::vector<int> same_object_faces(int e, int f) const; ///< edge e's faces of face f's object
+  std::vector<std::pair<int, int>> sheet_pairs(int e) const; ///< face pairs edge e joins into one sheet
+  bool closes_at(int e, int f) const; ///< whether face f's sheet closes at edge e
+  void cache_planes();
+  void find_touching();
+  void build_bvh();
   const Scene* m_scene = nullptr;
   std::vector<SkeletonVertex> m_vertices;
   std::vector<SkeletonEdge> m_edges;

@@ -4,7 +4,7 @@
 // test). Exact: every face the BVH proposes is decided by exact plane and point-in-polygon signs.
 
 #include "penumbra/skeleton/internal/exact3.hpp"
-#include "penumbra/skeleton/skeleton_scene.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
 #include <cstdint>
 #include <optional>
