@@ -107,9 +107,13 @@ if(PENUMBRA_WEB_VIEWER)
     message(FATAL_ERROR "chromium is needed for the web viewer's test: run scripts/setup, "
                         "or configure with -DPENUMBRA_WEB_VIEWER=OFF")
   endif()
-  add_test(NAME viewer.headless
-           COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${PENUMBRA_VIEWER_NODE_MODULES} PENUMBRA_CHROMIUM=${PENUMBRA_CHROMIUM}
-                   ${PENUMBRA_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.cjs $<TARGET_FILE:penumbra_cli>
-                   ${PROJECT_SOURCE_DIR}/scenes/cornell_box.obj ${CMAKE_CURRENT_BINARY_DIR}/viewer_check)
-  set_tests_properties(viewer.headless PROPERTIES TIMEOUT 600 LABELS viewer)
+  # The Cornell box (seen from outside its open side) and the furnished room (a closed room, the
+  # camera inside)
+  foreach(scene cornell_box furnished_room)
+    add_test(NAME viewer.headless.${scene}
+             COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${PENUMBRA_VIEWER_NODE_MODULES} PENUMBRA_CHROMIUM=${PENUMBRA_CHROMIUM}
+                     ${PENUMBRA_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/viewer/check_viewer.cjs $<TARGET_FILE:penumbra_cli>
+                     ${PROJECT_SOURCE_DIR}/scenes/${scene}.obj ${CMAKE_CURRENT_BINARY_DIR}/viewer_check_${scene})
+    set_tests_properties(viewer.headless.${scene} PROPERTIES TIMEOUT 600 LABELS viewer)
+  endforeach()
 endif()

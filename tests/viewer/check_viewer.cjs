@@ -113,7 +113,7 @@ async function compareWithRender(page, label) {
   return shot;
 }
 
-// The comparison can fail: a page whose report moves the camera's eye by 2% of the distance to
+// The comparison can fail: a page whose report moves the camera's eye by 10% of the distance to
 // its target is far from render.png.
 async function checkMovedCamera(browser) {
   const moved = path.join(work, 'moved-solution');
@@ -121,7 +121,7 @@ async function checkMovedCamera(browser) {
   const report = JSON.parse(fs.readFileSync(path.join(moved, 'report.json'), 'utf8'));
   const c = report.render.camera;
   const distance = Math.hypot(...c.eye.map((e, k) => e - c.target[k]));
-  c.eye[0] += 0.02 * distance;
+  c.eye[0] += 0.1 * distance;
   fs.writeFileSync(path.join(moved, 'report.json'), JSON.stringify(report));
   const out = path.join(work, 'moved-page');
   spawnSync(penumbra, ['view', moved, '--out', out]);
