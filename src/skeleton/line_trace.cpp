@@ -247,15 +247,14 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
   }
 
   // Decide each contact by the tangency of the sheet there
-  auto smallest_face = [&](const std::vector<int>& fs) {
-    return fs.empty() ? -1 : *std::min_element(fs.begin(), fs.end());
-  };
+  // A crossing at a vertex or edge several faces share ends the free segment on one of them,
+  // chosen by geometry (SkeletonScene::face_rank), not by the file's order
   std::map<int, Tangency> vertex_kind;
   for (const auto& [v, t] : vertex_contacts) {
     Tangency k = vertex_tangency(s, v, line.d);
     vertex_kind[v] = k;
     if (k == Tangency::crossing)
-      blocks.push_back({t, smallest_face(s.vertices()[static_cast<std::size_t>(v)].faces), Event<N>::Kind::vertex, v});
+      blocks.push_back({t, s.first_face(s.vertices()[static_cast<std::size_t>(v)].faces), Event<N>::Kind::vertex, v});
   }
   std::map<int, Tangency> edge_kind;
   for (auto* contacts : {&edge_contacts, &in_plane_edges}) {
@@ -264,7 +263,7 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
       Tangency k = edge_tangency(s, e, line.d);
       edge_kind[e] = k;
       if (k == Tangency::crossing)
-        blocks.push_back({t, smallest_face(s.edges()[static_cast<std::size_t>(e)].faces), Event<N>::Kind::edge, e});
+        blocks.push_back({t, s.first_face(s.edges()[static_cast<std::size_t>(e)].faces), Event<N>::Kind::edge, e});
     }
   }
 
@@ -282,13 +281,13 @@ TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, cons
     }
     if (c_lo <= 0 && !at_hi) {
       int c = out.lo ? compare_n(b.t, *out.lo) : 1;
-      if (c > 0 || (c == 0 && b.polygon < out.extremity_lo)) {
+      if (c > 0 || (c == 0 && s.face_rank(b.polygon) < s.face_rank(out.extremity_lo))) {
         out.lo = b.t;
         out.extremity_lo = b.polygon;
       }
     } else {
       int c = out.hi ? compare_n(b.t, *out.hi) : -1;
-      if (c < 0 || (c == 0 && b.polygon < out.extremity_hi)) {
+      if (c < 0 || (c == 0 && s.face_rank(b.polygon) < s.face_rank(out.extremity_hi))) {
         out.hi = b.t;
         out.extremity_hi = b.polygon;
       }

@@ -105,6 +105,36 @@ SkeletonScene::SkeletonScene(const Scene& scene, const Adjacency& adjacency)
   cache_planes();
   find_touching();
   build_bvh();
+  rank_faces();
+}
+
+/// face_rank: the faces ordered by their sorted vertex points, then their normals.
+void SkeletonScene::rank_faces() {
+  std::vector<std::vector<Point_3>> keys;
+  for (const SkeletonFace& face : m_faces) {
+    std::vector<Point_3> key;
+    for (int v : face.vertices) key.push_back(point(v));
+    std::sort(key.begin(), key.end(), LessXYZ{});
+    key.push_back(Point_3{face.normal.x, face.normal.y, face.normal.z});
+    keys.push_back(std::move(key));
+  }
+  std::vector<int> order(m_faces.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const std::vector<Point_3>&x = keys[static_cast<std::size_t>(a)], &y = keys[static_cast<std::size_t>(b)];
+    if (std::lexicographical_compare(x.begin(), x.end(), y.begin(), y.end(), LessXYZ{})) return true;
+    if (std::lexicographical_compare(y.begin(), y.end(), x.begin(), x.end(), LessXYZ{})) return false;
+    return a < b; // the same points and normal: a duplicate face, which loading drops
+  });
+  m_face_rank.assign(m_faces.size(), 0);
+  for (std::size_t r = 0; r < order.size(); ++r) m_face_rank[static_cast<std::size_t>(order[r])] = static_cast<int>(r);
+}
+
+int SkeletonScene::first_face(const std::vector<int>& fs) const {
+  int best = -1;
+  for (int f : fs)
+    if (best < 0 || face_rank(f) < face_rank(best)) best = f;
+  return best;
 }
 
 /// Edges merged from the adjacency's (the same end points across objects) and faces with their

@@ -82,12 +82,27 @@ TEST_CASE("pair query: no pair that exact clipping sees through is ruled out", "
   CHECK(seen > 0);
 }
 
-TEST_CASE("pair query: the facing pairs kept do not depend on the order of the faces", "[skeleton][pairs]") {
-  // The solver links the facing pairs the query keeps; a scene's file order must not change them.
-  // (The query's whole superset may: an extremity's tie goes to the smallest index, so the
-  // polygons sharing a vertex with it change with the order; no facing pair does on the corpus.)
+namespace {
+
+/// The scene with its faces in another order: polygon k of the result is polygon order[k].
+Scene with_faces_in(const Scene& scene, const std::vector<int>& order) {
+  Scene shuffled = scene;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    shuffled.polygons[k] = scene.polygons[static_cast<std::size_t>(order[k])];
+    shuffled.polygons[k].number = static_cast<int>(k);
+    shuffled.polygons[k].part = 0;
+  }
+  return shuffled;
+}
+
+} // namespace
+
+TEST_CASE("pair query: the pairs kept do not depend on the order of the faces", "[skeleton][pairs]") {
+  // A line ending where several polygons meet (an edge or vertex they share) is filed under the
+  // first of them by geometry (SkeletonScene::face_rank), so a scene's file order does not change
+  // which pairs the query keeps, facing or not.
   std::mt19937 rng(3);
-  std::size_t scenes = 0;
+  std::size_t scenes = 0, pairs_compared = 0;
   for (const std::filesystem::path& file : test::corpus_obj_files()) {
     LoadResult loaded = load_scene_file(file);
     if (!loaded.scene || loaded.scene->polygons.size() > (test::sanitized_build ? 20u : 70u)) continue;
@@ -98,25 +113,21 @@ TEST_CASE("pair query: the facing pairs kept do not depend on the order of the f
       std::vector<int> order(static_cast<std::size_t>(n));
       std::iota(order.begin(), order.end(), 0);
       std::shuffle(order.begin(), order.end(), rng);
-      Scene shuffled = scene; // polygon k of the shuffled scene is polygon order[k], renumbered k
-      for (int k = 0; k < n; ++k) {
-        shuffled.polygons[static_cast<std::size_t>(k)] = scene.polygons[static_cast<std::size_t>(order[static_cast<std::size_t>(k)])];
-        shuffled.polygons[static_cast<std::size_t>(k)].number = k;
-        shuffled.polygons[static_cast<std::size_t>(k)].part = 0;
-      }
+      const Scene shuffled = with_faces_in(scene, order);
       VisiblePairs moved = pairs_of(shuffled);
       INFO(file.filename().string() << ", order " << trial);
       for (int p = 0; p < n; ++p)
         for (int q = p + 1; q < n; ++q) {
           const int a = order[static_cast<std::size_t>(p)], b = order[static_cast<std::size_t>(q)];
-          if (!can_exchange(scene, a, b)) continue;
           INFO("polygons " << a << " and " << b);
           CHECK(moved.may_see(p, q) == original.may_see(a, b));
+          ++pairs_compared;
         }
     }
     ++scenes;
   }
   CHECK(scenes >= 30);
+  CHECK(pairs_compared > 1000);
 }
 
 TEST_CASE("pair query: a slab wider than floor and ceiling hides one from the other", "[skeleton][pairs]") {

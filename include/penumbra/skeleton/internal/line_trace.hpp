@@ -31,7 +31,7 @@ struct TraceResult {
   /// Ends of the maximal free segment containing the span (nullopt: it runs to infinity).
   std::optional<N> lo, hi;
   /// The polygon hit at each end, -1 for null (at infinity). Where several polygons are hit at the
-  /// same point (a crossing at an edge or vertex), the smallest index.
+  /// same point (a crossing at an edge or vertex), the first by SkeletonScene::face_rank.
   int extremity_lo = -1, extremity_hi = -1;
   /// Tangent contacts strictly inside the free segment, and the contacts at its ends: vertices the
   /// line passes through; edges it meets at an interior point, not lying in the plane of one of

@@ -79,6 +79,13 @@ public:
   const std::vector<SkeletonVertex>& vertices() const { return m_vertices; }
   const std::vector<SkeletonEdge>& edges() const { return m_edges; }
   const std::vector<SkeletonFace>& faces() const { return m_faces; }
+  /// Face f's place in an order of the faces by geometry alone (their vertex points sorted, then
+  /// the normal, compared lexicographically), so that ties between faces met at one point (a line
+  /// crossing an edge or a vertex several faces share) go the same way whatever the file's face
+  /// order. -1 (no face) comes first.
+  int face_rank(int f) const { return f < 0 ? -1 : m_face_rank[static_cast<std::size_t>(f)]; }
+  /// Of faces fs, the first by face_rank; -1 when fs is empty.
+  int first_face(const std::vector<int>& fs) const;
   /// Rounded copies (inexact mode only): vertex v, face f's normal and origin, in double.
   const internal::Double3& point_d(int v) const { return m_point_d[static_cast<std::size_t>(v)]; }
   const internal::Double3& normal_d(int f) const { return m_normal_d[static_cast<std::size_t>(f)]; }
@@ -132,6 +139,7 @@ private:
   void cache_planes();
   void find_touching();
   void build_bvh();
+  void rank_faces();
   const Scene* m_scene = nullptr;
   std::vector<SkeletonVertex> m_vertices;
   std::vector<SkeletonEdge> m_edges;
@@ -139,6 +147,7 @@ private:
   std::vector<std::vector<int>> m_in_plane;
   std::vector<int> m_hollow;
   std::vector<bool> m_closed; ///< per scene object
+  std::vector<int> m_face_rank;
   std::vector<internal::Double3> m_point_d, m_normal_d, m_origin_d;
   std::vector<IntervalVector_3> m_point_iv, m_normal_iv, m_origin_iv;
   std::unique_ptr<Bvh> m_bvh;
