@@ -23,20 +23,20 @@ void register_bench(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--copies", opts->copies, "bench skeleton: furnished rooms, comma-separated counts")->capture_default_str();
   cmd->callback([&outcome, opts, points] {
     if (opts->name == "ff") {
-      std::filesystem::create_directories(opts->out);
+      make_output_folder("bench", opts->out);
       outcome.code = bench_ff(*opts);
     } else if (opts->name == "views") {
-      std::filesystem::create_directories(opts->out);
+      make_output_folder("bench", opts->out);
       if (points->count() == 0) opts->points = 1000;
       outcome.code = bench_views(*opts);
     } else if (opts->name == "solve") {
-      std::filesystem::create_directories(opts->out);
+      make_output_folder("bench", opts->out);
       outcome.code = bench_solve(*opts);
     } else if (opts->name == "mesh") {
-      std::filesystem::create_directories(opts->out);
+      make_output_folder("bench", opts->out);
       outcome.code = bench_mesh(*opts);
     } else if (opts->name == "skeleton") {
-      std::filesystem::create_directories(opts->out);
+      make_output_folder("bench", opts->out);
       outcome.code = bench_skeleton(*opts);
     } else if (opts->name == "predicates") {
       outcome.code = not_built(("bench " + opts->name).c_str(), "its module has not landed yet");

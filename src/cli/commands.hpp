@@ -28,6 +28,10 @@ void register_view(CLI::App& app, Outcome& outcome);
 /// <command>": throws InputError (exit 2).
 [[noreturn]] void bad_option(const std::string& command, const std::string& option, const std::string& message);
 
+/// Create the --out folder (and its parents) before any work; one that cannot be made (a file is
+/// in the way, no permission) is a usage problem of "penumbra <command>" (exit 2).
+void make_output_folder(const std::string& command, const std::string& folder);
+
 /// Help of the --two-sided flag every command that takes a scene accepts (scene/load.hpp).
 inline constexpr const char* two_sided_help =
     "Add each two-sided polygon's reverse as a polygon of its own (MGF 'sides 2', the default; every OBJ face)";

@@ -113,7 +113,7 @@ int run_compare(const CompareCliOptions& o) {
   else
     print_text(o, c, adaptation);
   if (!o.out.empty()) {
-    std::filesystem::create_directories(o.out);
+    make_output_folder("compare", o.out);
     const std::string path = (std::filesystem::path(o.out) / "compare.ply").string();
     write_error_ply(path, reference.data, c, o.tolerance && *o.tolerance > 0 ? *o.tolerance : 0.1);
     if (!o.json) std::cout << "wrote " << path << "\n";

@@ -4,6 +4,7 @@
 #include "penumbra/scene/diagnostic.hpp"
 
 #include <exception>
+#include <filesystem>
 #include <iostream>
 
 #ifndef PENUMBRA_VERSION
@@ -13,6 +14,13 @@
 namespace penumbra::cli {
 void bad_option(const std::string& command, const std::string& option, const std::string& message) {
   throw InputError(FileLoc{"penumbra " + command, 0, 0}, "bad_option", option + ": " + message);
+}
+
+void make_output_folder(const std::string& command, const std::string& folder) {
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (ec || !std::filesystem::is_directory(folder, ec))
+    bad_option(command, "--out", "cannot create the folder '" + folder + "'" + (ec ? ": " + ec.message() : std::string()));
 }
 } // namespace penumbra::cli
 

@@ -197,6 +197,7 @@ int run_solve(const SolveOptions& o, bool rays_given) {
   SceneFileCamera file_camera = scene_file_camera(std::filesystem::path(o.scene));
   if (!file_camera.diagnostics.empty()) throw InputError(file_camera.diagnostics);
   if (!render.camera) render.camera = file_camera.camera;
+  make_output_folder("solve", o.out); // before the solve, which can take minutes
 
   Progress progress;
   if (!o.quiet) progress = [](const std::string& line) { std::cerr << line << '\n'; };

@@ -22,6 +22,7 @@ int run_view(const ViewCliOptions& o) {
   if (!web_viewer_built())
     return not_built("view", "this build has no web viewer: configure with -DPENUMBRA_WEB_VIEWER=ON, which needs npm");
   std::vector<ViewerFile> files = viewer_page(o.solution);
+  make_output_folder("view", o.out);
   write_viewer_page(files, o.out);
   std::cout << "wrote " << o.out << "/index.html (open it, or serve it with --serve PORT)\n" << std::flush;
   if (!o.serve) return ok;

@@ -152,6 +152,11 @@ TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
   CHECK_FALSE(fs::exists("/nonexistent-dir-never-written"));
   RunResult missing = run_cli("solve /no/such.obj");
   CHECK(missing.status == 2);
+  // An output folder that cannot be made (a file is in the way) is refused before any work
+  RunResult blocked = run_cli("solve " + scene + " --quiet --out " + shell_quote(source_path("scenes/cornell_box.obj") + "/out"));
+  INFO(blocked.err);
+  CHECK(blocked.status == 2);
+  CHECK(blocked.err.find("--out: cannot create the folder") != std::string::npos);
 }
 
 TEST_CASE("a scene's camera comment frames render.png, --camera overrides it, a malformed one is exit 2 at its line",

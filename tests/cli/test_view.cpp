@@ -91,6 +91,9 @@ TEST_CASE("view refuses bad input with exit 2 naming the file or the option", "[
     CHECK(run_cli("view " + shell_quote(solution.string())).status == 2); // --out is required
     refused(view(solution, " --serve 70000"), "--serve", "bad_option");
     refused(view(solution, " --serve -1"), "--serve", "bad_option");
+    RunResult blocked = run_cli("view " + shell_quote(solution.string()) + " --out " +
+                                shell_quote((solution / "report.json" / "page").string()));
+    refused(blocked, "--out: cannot create the folder", "bad_option");
   }
   write(solution / "solution.glb", glb.substr(0, glb.size() - 4));
   refused(view(solution), "solution.glb", "bad_glb"); // shorter than its header says
