@@ -192,12 +192,18 @@ bool outside_unit(const Interval& t) { return t.hi <= 0 || t.lo >= 1; }
 } // namespace
 
 bool certainly_none_inside(const std::array<E4Generator, 4>& g) {
-  // quadratic_on(g, lines, 0) in intervals: n_i(t) = u_i + t v_i, f(t) = det[n_1, n_2, n_3]
-  std::array<IntervalVector_3, 4> p, d;
+  std::array<IntervalVector_3, 4> p, q;
   for (std::size_t i = 0; i < 4; ++i) {
     p[i] = to_interval(g[i].p);
-    d[i] = to_interval(g[i].q) - p[i];
+    q[i] = to_interval(g[i].q);
   }
+  return certainly_none_inside(p, q);
+}
+
+bool certainly_none_inside(const std::array<IntervalVector_3, 4>& p, const std::array<IntervalVector_3, 4>& q) {
+  // quadratic_on(g, lines, 0) in intervals: n_i(t) = u_i + t v_i, f(t) = det[n_1, n_2, n_3]
+  std::array<IntervalVector_3, 4> d;
+  for (std::size_t i = 0; i < 4; ++i) d[i] = q[i] - p[i];
   std::array<IntervalVector_3, 3> u, v;
   for (std::size_t i = 1; i < 4; ++i) {
     // moment_about(line i, p_0) = p_i × d_i - p_0 × d_i = (p_i - p_0) × d_i

@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <bit>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -114,6 +116,7 @@ private:
   /// E4: the pair table's silhouette and enclosure pruning; one quadruple's transversals; a
   /// quadruple holding a coplanar pair, whose transversal is rational.
   void e4_pruning(E4Search& search);
+  void e4_triple(Found& out, E4Search& search, std::size_t i, std::size_t j, std::size_t k) const;
   void e4_quadruple(Found& out, E4Search& search, const std::array<std::size_t, 4>& q) const;
   void coplanar_quadruple(Found& out, E4Search& search, const std::array<std::size_t, 4>& q, std::size_t x,
                           std::size_t y) const;
@@ -421,20 +424,40 @@ struct Wedge {
   std::array<Vector_3, 2> normal;
 };
 
-/// The plane of a coplanar edge pair and, per edge, whether that edge crosses it strictly inside
-/// (a bit set), with the piercing points computed once when first asked for.
+/// Sets of edges as bits (bit c of word c / 64): the E4 loop narrows its candidates word by word.
+using EdgeBits = std::vector<std::uint64_t>;
+
+bool has_bit(const EdgeBits& b, std::size_t c) { return (b[c / 64] >> (c % 64)) & 1; }
+void set_bit(EdgeBits& b, std::size_t c) { b[c / 64] |= std::uint64_t(1) << (c % 64); }
+
+/// Calls f(c) for every bit c > after of the AND of the sets, in increasing order.
+template <class F>
+void for_each_common(std::initializer_list<const EdgeBits*> sets, std::size_t after, F&& f) {
+  const std::size_t words = (*sets.begin())->size();
+  for (std::size_t w = (after + 1) / 64; w < words; ++w) {
+    std::uint64_t word = ~std::uint64_t(0);
+    for (const EdgeBits* b : sets) word &= (*b)[w];
+    if (w == (after + 1) / 64) word &= ~std::uint64_t(0) << ((after + 1) % 64);
+    for (; word; word &= word - 1) f(w * 64 + static_cast<std::size_t>(std::countr_zero(word)));
+  }
+}
+
+/// The plane of a coplanar edge pair and the edges that cross it strictly inside (end points
+/// strictly on both sides), with the piercing points computed once when first asked for.
 struct CoplanarPlane {
   bool valid = false; ///< false: the two edges lie on one line (no plane)
   Vector_3 normal;
   Point_3 origin;
-  std::vector<std::uint64_t> crossing; ///< bit c: edge c's end points lie strictly on both sides
+  IntervalVector_3 normal_iv, origin_iv;
+  EdgeBits crossing;
   std::map<std::size_t, Point_3> pierce;
-  bool crosses(std::size_t c) const { return (crossing[c / 64] >> (c % 64)) & 1; }
+  bool crosses(std::size_t c) const { return has_bit(crossing, c); }
 };
 
 class E4Search {
 public:
-  explicit E4Search(const SkeletonScene& s) : m_s(s), m_ne(s.edges().size()), m_rel(m_ne * m_ne, 0) {
+  explicit E4Search(const SkeletonScene& s)
+      : m_s(s), m_ne(s.edges().size()), m_rel(m_ne * m_ne, 0), m_plane_index(m_ne * m_ne, -1) {
     for (const SkeletonEdge& e : s.edges()) lines.push_back(PluckerLine::through(s.point(e.v0), s.point(e.v1)));
   }
 
@@ -526,10 +549,29 @@ public:
     return true;
   }
 
+  /// Per edge: the edges it may share an E4 node with (neither a shared vertex nor pruned), and
+  /// the edges whose lines are coplanar with its own. Built once the pair table is complete.
+  void candidate_sets() {
+    std::size_t words = (m_ne + 63) / 64;
+    m_free.assign(m_ne, EdgeBits(words, 0));
+    m_coplanar.assign(m_ne, EdgeBits(words, 0));
+    for (std::size_t i = 0; i < m_ne; ++i)
+      for (std::size_t j = 0; j < m_ne; ++j) {
+        if (i == j) continue;
+        if (!(rel(i, j) & (shares_vertex | no_common_node))) set_bit(m_free[i], j);
+        if (rel(i, j) & coplanar_lines) set_bit(m_coplanar[i], j);
+      }
+  }
+  const EdgeBits& free_with(std::size_t i) const { return m_free[i]; }
+  const EdgeBits& coplanar_with(std::size_t i) const { return m_coplanar[i]; }
+
   /// The plane of the coplanar pair (a, b), a < b, built on first use.
-  const CoplanarPlane& plane(std::size_t a, std::size_t b) {
-    CoplanarPlane& c = m_planes[a * m_ne + b];
-    if (!c.crossing.empty()) return c;
+  const CoplanarPlane& plane(std::size_t a, std::size_t b) { return plane_mut(a, b); }
+  CoplanarPlane& plane_mut(std::size_t a, std::size_t b) {
+    int& at = m_plane_index[a * m_ne + b];
+    if (at >= 0) return m_planes[static_cast<std::size_t>(at)];
+    at = static_cast<int>(m_planes.size());
+    CoplanarPlane& c = m_planes.emplace_back();
     c.crossing.assign((m_ne + 63) / 64, 0);
     const auto& edges = m_s.edges();
     c.origin = m_s.point(edges[a].v0);
@@ -537,11 +579,19 @@ public:
     if (c.normal.is_zero()) c.normal = cross(lines[a].d, m_s.point(edges[b].v0) - c.origin);
     if (c.normal.is_zero()) return c; // the same line
     c.valid = true;
-    for (std::size_t e = 0; e < m_ne; ++e) {
-      int s0 = sgn(dot(c.normal, m_s.point(edges[e].v0) - c.origin)),
-          s1 = sgn(dot(c.normal, m_s.point(edges[e].v1) - c.origin));
-      if (s0 * s1 < 0) c.crossing[e / 64] |= std::uint64_t(1) << (e % 64);
+    c.normal_iv = to_interval(c.normal);
+    c.origin_iv = to_interval(c.origin);
+    // Each vertex's side, filtered (the exact sign only where the interval cannot decide)
+    const std::size_t nv = m_s.vertices().size();
+    m_side.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      int sv = certain_sign(dot(c.normal_iv, m_s.point_iv(static_cast<int>(v)) - c.origin_iv));
+      m_side[v] = static_cast<signed char>(
+          sv != uncertain ? sv : sgn(dot(c.normal, m_s.point(static_cast<int>(v)) - c.origin)));
     }
+    for (std::size_t e = 0; e < m_ne; ++e)
+      if (m_side[static_cast<std::size_t>(edges[e].v0)] * m_side[static_cast<std::size_t>(edges[e].v1)] < 0)
+        set_bit(c.crossing, e);
     return c;
   }
 
@@ -553,9 +603,11 @@ public:
     Rational s0 = dot(c.normal, c0 - c.origin), s1 = dot(c.normal, c1 - c.origin);
     return c.pierce.emplace(e, c0 + Rational(s0 / (s0 - s1)) * (c1 - c0)).first->second;
   }
-  CoplanarPlane& plane_mut(std::size_t a, std::size_t b) {
-    plane(a, b);
-    return m_planes[a * m_ne + b];
+  /// An enclosure of that piercing point, from the vertices' enclosures (no exact arithmetic).
+  IntervalVector_3 pierce_iv(const CoplanarPlane& c, std::size_t e) const {
+    const IntervalVector_3 &c0 = m_s.point_iv(m_s.edges()[e].v0), &c1 = m_s.point_iv(m_s.edges()[e].v1);
+    Interval s0 = dot(c.normal_iv, c0 - c.origin_iv), s1 = dot(c.normal_iv, c1 - c.origin_iv);
+    return c0 + (s0 / (s0 - s1)) * (c1 - c0);
   }
 
 private:
@@ -563,7 +615,10 @@ private:
   std::size_t m_ne;
   std::vector<std::uint8_t> m_rel;
   std::vector<Wedge> m_wedge;
-  std::unordered_map<std::size_t, CoplanarPlane> m_planes;
+  std::vector<EdgeBits> m_free, m_coplanar;
+  std::vector<int> m_plane_index; ///< per pair (a, b): its plane in m_planes, or -1
+  std::deque<CoplanarPlane> m_planes;
+  std::vector<signed char> m_side; ///< scratch: each vertex's side of the plane being built
 };
 
 void Finder::e4() {
@@ -571,25 +626,51 @@ void Finder::e4() {
   E4Search shared(m_s);
   shared.pair_relations();
   e4_pruning(shared);
+  shared.candidate_sets();
   std::vector<E4Search> per_thread(m_threads, shared); // each with its own cache of coplanar planes
   run_loop(ne, [&](std::size_t i, Found& out, unsigned worker) {
     E4Search& search = per_thread[worker];
-    for (std::size_t j = i + 1; j < ne; ++j) {
-      if (search.rel(i, j) & (shares_vertex | no_common_node)) continue;
+    for_each_common({&search.free_with(i)}, i, [&](std::size_t j) {
       // A coplanar first pair is the quadruple's plane: both other edges must cross it strictly
       const CoplanarPlane* first = search.rel(i, j) & coplanar_lines ? &search.plane(i, j) : nullptr;
-      if (first && !first->valid) continue;
-      for (std::size_t k = j + 1; k < ne; ++k) {
-        if ((search.rel(i, k) | search.rel(j, k)) & (shares_vertex | no_common_node)) continue;
-        if (first && !first->crosses(k)) continue;
-        for (std::size_t l = k + 1; l < ne; ++l) {
-          if ((search.rel(i, l) | search.rel(j, l) | search.rel(k, l)) & (shares_vertex | no_common_node)) continue;
-          if (first && !first->crosses(l)) continue;
-          e4_quadruple(out, search, {i, j, k, l});
+      if (first && !first->valid) return;
+      const EdgeBits* k_set = first ? &first->crossing : &search.free_with(i);
+      for_each_common({&search.free_with(i), &search.free_with(j), k_set}, j, [&](std::size_t k) {
+        if (first) {
+          for_each_common({&search.free_with(i), &search.free_with(j), &search.free_with(k), &first->crossing}, k,
+                          [&](std::size_t l) { e4_quadruple(out, search, {i, j, k, l}); });
+          return;
         }
-      }
-    }
+        e4_triple(out, search, i, j, k);
+      });
+    });
   });
+}
+
+void Finder::e4_triple(Found& out, E4Search& search, std::size_t i, std::size_t j, std::size_t k) const {
+  // The quadruple's plane is the first coplanar pair in the order e4_quadruple takes them ((i, j)
+  // is not one): (i, k) holds for every l; else (i, l) where it holds, and (j, k) for the rest
+  const EdgeBits &fi = search.free_with(i), &fj = search.free_with(j), &fk = search.free_with(k);
+  auto each_l = [&](const EdgeBits& also) {
+    for_each_common({&fi, &fj, &fk, &also}, k, [&](std::size_t l) { e4_quadruple(out, search, {i, j, k, l}); });
+  };
+  if (search.rel(i, k) & coplanar_lines) {
+    const CoplanarPlane& p = search.plane(i, k);
+    if (p.valid && p.crosses(j)) each_l(p.crossing);
+    return;
+  }
+  if (search.rel(j, k) & coplanar_lines) {
+    const CoplanarPlane& p = search.plane(j, k);
+    if (!p.valid || !p.crosses(i)) {
+      each_l(search.coplanar_with(i));
+      return;
+    }
+    EdgeBits also = search.coplanar_with(i);
+    for (std::size_t w = 0; w < also.size(); ++w) also[w] |= p.crossing[w];
+    each_l(also);
+    return;
+  }
+  each_l(fk);
 }
 
 void Finder::e4_pruning(E4Search& search) {
@@ -639,9 +720,14 @@ void Finder::e4_quadruple(Found& out, E4Search& search, const std::array<std::si
         return;
       }
   const auto& edges = m_s.edges();
+  std::array<IntervalVector_3, 4> p_iv, q_iv;
+  for (std::size_t x = 0; x < 4; ++x) {
+    p_iv[x] = m_s.point_iv(edges[q[x]].v0);
+    q_iv[x] = m_s.point_iv(edges[q[x]].v1);
+  }
+  if (certainly_none_inside(p_iv, q_iv)) return; // the filter: no transversal meets all four edges inside
   std::array<E4Generator, 4> g;
   for (std::size_t x = 0; x < 4; ++x) g[x] = {m_s.point(edges[q[x]].v0), m_s.point(edges[q[x]].v1)};
-  if (certainly_none_inside(g)) return; // the filter: no transversal meets all four edges inside
   E4Result res = lines_through_four(g);
   if (res.kind == E4Result::Kind::infinitely_many) {
     ++out.infinite_families;
@@ -685,11 +771,19 @@ void Finder::coplanar_quadruple(Found& out, E4Search& search, const std::array<s
     if (k != x && k != y) others[o++] = q[k];
   CoplanarPlane& plane = search.plane_mut(a, b);
   if (!plane.valid) return; // the same line
-  std::array<Point_3, 2> pierce;
-  for (std::size_t k = 0; k < 2; ++k) {
+  for (std::size_t k = 0; k < 2; ++k)
     if (!plane.crosses(others[k])) return; // in the plane, or not crossing it strictly inside
-    pierce[k] = search.pierce(plane, others[k]);
+  // The filter: the line through the piercing points, in intervals, certainly misses the inside
+  // of a or b (both ends certainly on one side of it in the plane)
+  IntervalVector_3 q0 = search.pierce_iv(plane, others[0]), q1 = search.pierce_iv(plane, others[1]);
+  IntervalVector_3 dq = q1 - q0;
+  for (std::size_t e : {a, b}) {
+    int s0 = certain_sign(dot(plane.normal_iv, cross(dq, m_s.point_iv(edges[e].v0) - q0))),
+        s1 = certain_sign(dot(plane.normal_iv, cross(dq, m_s.point_iv(edges[e].v1) - q0)));
+    if (s0 != uncertain && s1 != uncertain && s0 * s1 >= 0) return;
   }
+  std::array<Point_3, 2> pierce;
+  for (std::size_t k = 0; k < 2; ++k) pierce[k] = search.pierce(plane, others[k]);
   if (pierce[0] == pierce[1]) return;
   PluckerLine l = PluckerLine::through(pierce[0], pierce[1]);
   std::vector<Rational> ts{Rational(0), Rational(1)};

@@ -95,6 +95,8 @@ E4Result lines_through_four(const std::array<E4Generator, 4>& generators);
 /// certainly meets some generator outside (0, 1), or is parallel to it). False: undecided, the exact
 /// computation decides. A true is certain. Cost: a few hundred interval operations, no allocation.
 bool certainly_none_inside(const std::array<E4Generator, 4>& generators);
+/// The same from enclosures of the generators' end points (p[i], q[i]), for callers that keep them.
+bool certainly_none_inside(const std::array<IntervalVector_3, 4>& p, const std::array<IntervalVector_3, 4>& q);
 
 /// Side of a rational line relative to a transversal: the permuted inner product evaluated exactly.
 /// Exact: yes. Degenerate: zero iff they are coplanar (what every generator must give).
