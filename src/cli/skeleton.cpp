@@ -49,7 +49,7 @@ SkeletonRun build_and_check(Skeleton& skeleton, bool check) {
   run.nodes = skeleton.node_seconds();
   run.arcs = skeleton.arc_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  run.links = check_vertex_links(skeleton.point_viewer());
+  run.links = check_vertex_links(skeleton.point_viewer(), skeleton.options().threads);
   run.link_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.violations = check_nodes(nodes);
   if (check) {
@@ -183,7 +183,7 @@ void register_skeleton(CLI::App& app, Outcome& outcome) {
                   "exact, or inexact: the line traces of the nodes and arcs and the vertex links' predicates in double, to measure what exactness buys")
       ->capture_default_str();
   cmd->add_flag("--check", options.check, "Run the consistency checker (exit 3 on a violation)");
-  cmd->add_option("--threads", options.threads, "Threads for the node loops (0: one per core; same nodes whatever the count)");
+  cmd->add_option("--threads", options.threads, "Threads for the node loops and the vertex links (0: one per core; the same output whatever the count)");
   cmd->add_flag("--two-sided", options.two_sided, two_sided_help);
   cmd->callback([&outcome] { outcome.code = run_skeleton(options); });
 }

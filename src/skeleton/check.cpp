@@ -1,5 +1,7 @@
 #include "penumbra/skeleton/check.hpp"
 
+#include "penumbra/parallel.hpp"
+
 #include "penumbra/skeleton/internal/line_trace.hpp"
 #include "penumbra/skeleton/internal/tangency.hpp"
 
@@ -108,22 +110,36 @@ std::vector<std::string> check_point_view(const PointViewer& viewer, const Point
   return out;
 }
 
-VertexLinkCheck check_vertex_links(const PointViewer& viewer) {
-  VertexLinkCheck out;
+VertexLinkCheck check_vertex_links(const PointViewer& viewer, unsigned threads) {
   const SkeletonScene& s = viewer.skeleton_scene();
-  for (std::size_t v = 0; v < s.vertices().size(); ++v) {
-    if (s.vertices()[v].faces.empty()) continue;
+  // Each vertex's view and its findings, computed on threads, then summed in vertex order
+  struct One {
+    bool viewed = false;
+    std::size_t arcs = 0, links = 0;
+    std::vector<std::string> violations;
+  };
+  std::vector<One> per_vertex(s.vertices().size());
+  parallel_for(per_vertex.size(), resolve_threads(threads), [&](std::size_t v, unsigned) {
+    if (s.vertices()[v].faces.empty()) return;
+    One& one = per_vertex[v];
     PointView view;
     try {
       view = viewer.view(s.point(static_cast<int>(v)));
     } catch (const std::logic_error& e) {
-      out.violations.push_back("vertex " + std::to_string(v) + ": " + e.what());
-      continue;
+      one.violations.push_back("vertex " + std::to_string(v) + ": " + e.what());
+      return;
     }
-    ++out.vertices;
-    out.arcs += view.arcs.size();
-    out.links += view.arcs_of.size();
-    for (std::string& w : check_point_view(viewer, view)) out.violations.push_back("vertex " + std::to_string(v) + ": " + w);
+    one.viewed = true;
+    one.arcs = view.arcs.size();
+    one.links = view.arcs_of.size();
+    for (std::string& w : check_point_view(viewer, view)) one.violations.push_back("vertex " + std::to_string(v) + ": " + w);
+  });
+  VertexLinkCheck out;
+  for (One& one : per_vertex) {
+    out.vertices += one.viewed;
+    out.arcs += one.arcs;
+    out.links += one.links;
+    for (std::string& w : one.violations) out.violations.push_back(std::move(w));
   }
   return out;
 }

@@ -17,6 +17,9 @@ using internal::compare_n;
 using internal::locate_in_face;
 using internal::Location;
 using internal::sign_int;
+using internal::FaceFilter;
+using internal::FilteredFace;
+using internal::filter_face;
 
 template <class N>
 struct Event {
@@ -85,58 +88,6 @@ std::optional<std::pair<N, N>> collect_in_plane(const SkeletonScene& s, int f, c
   return std::make_pair(lo, hi);
 }
 
-/// What the interval filter decides about a candidate face.
-enum class FaceFilter {
-  miss,   ///< certainly not met (parallel off its plane, or crossing its plane outside it)
-  blocks, ///< certainly crossed inside, strictly within the span: the line is blocked
-  below,  ///< certainly crossed inside, strictly before the span
-  above,  ///< certainly crossed inside, strictly after the span
-  unsure, ///< some sign is uncertain or zero (a contact, a degeneracy): decided exactly
-};
-
-struct FilteredFace {
-  FaceFilter kind = FaceFilter::unsure;
-  Interval t;
-};
-
-/// The exact face test of trace_line evaluated in interval arithmetic: the same signs in the same
-/// order, so every certain outcome is the exact one.
-FilteredFace filter_face(const SkeletonScene& s, int f, const IntervalVector_3& p, const IntervalVector_3& d,
-                         const Interval& span_lo, const Interval& span_hi) {
-  const IntervalVector_3& nrm = s.normal_iv(f);
-  int c1 = certain_sign(dot(nrm, d));
-  if (c1 == uncertain) return {};
-  Interval s0 = dot(nrm, p - s.origin_iv(f));
-  if (c1 == 0) {
-    int c0 = certain_sign(s0);
-    return c0 == 1 || c0 == -1 ? FilteredFace{FaceFilter::miss, {}} : FilteredFace{};
-  }
-  Interval t = -s0 / dot(nrm, d);
-  IntervalVector_3 x = p + t * d;
-  const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
-  int u = (face.axis + 1) % 3, w = (face.axis + 2) % 3;
-  const Interval &xu = coord(x, u), &xw = coord(x, w);
-  std::size_t n = face.vertices.size();
-  int winding = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const IntervalVector_3 &a = s.point_iv(face.vertices[i]), &b = s.point_iv(face.vertices[(i + 1) % n]);
-    const Interval &au = coord(a, u), &aw = coord(a, w), &bu = coord(b, u), &bw = coord(b, w);
-    int o = certain_sign((bu - au) * (xw - aw) - (bw - aw) * (xu - au));
-    int ya = certain_sign(aw - xw), yb = certain_sign(bw - xw);
-    if (o == 0 || o == uncertain || ya == uncertain || yb == uncertain) return {};
-    if (ya <= 0) {
-      if (yb > 0 && o > 0) ++winding;
-    } else if (yb <= 0 && o < 0) {
-      --winding;
-    }
-  }
-  if (winding == 0) return {FaceFilter::miss, {}};
-  if (t.lo > span_lo.hi && t.hi < span_hi.lo) return {FaceFilter::blocks, t};
-  if (t.hi < span_lo.lo) return {FaceFilter::below, t};
-  if (t.lo > span_hi.hi) return {FaceFilter::above, t};
-  return {};
-}
-
 /// The candidate faces whose exact test can change the trace's result, or nullopt when a face
 /// certainly blocks the span. Faces certainly missed are dropped, and so are faces certainly
 /// crossed beyond another certainly crossed face on the same side of the span (they cannot be the
@@ -178,6 +129,42 @@ std::optional<std::vector<int>> filter_faces(const SkeletonScene& s, const Trace
 }
 
 } // namespace
+
+FilteredFace internal::filter_face(const SkeletonScene& s, int f, const IntervalVector_3& p, const IntervalVector_3& d,
+                         const Interval& span_lo, const Interval& span_hi) {
+  const IntervalVector_3& nrm = s.normal_iv(f);
+  int c1 = certain_sign(dot(nrm, d));
+  if (c1 == uncertain) return {};
+  Interval s0 = dot(nrm, p - s.origin_iv(f));
+  if (c1 == 0) {
+    int c0 = certain_sign(s0);
+    return c0 == 1 || c0 == -1 ? FilteredFace{FaceFilter::miss, {}} : FilteredFace{};
+  }
+  Interval t = -s0 / dot(nrm, d);
+  IntervalVector_3 x = p + t * d;
+  const SkeletonFace& face = s.faces()[static_cast<std::size_t>(f)];
+  int u = (face.axis + 1) % 3, w = (face.axis + 2) % 3;
+  const Interval &xu = coord(x, u), &xw = coord(x, w);
+  std::size_t n = face.vertices.size();
+  int winding = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const IntervalVector_3 &a = s.point_iv(face.vertices[i]), &b = s.point_iv(face.vertices[(i + 1) % n]);
+    const Interval &au = coord(a, u), &aw = coord(a, w), &bu = coord(b, u), &bw = coord(b, w);
+    int o = certain_sign((bu - au) * (xw - aw) - (bw - aw) * (xu - au));
+    int ya = certain_sign(aw - xw), yb = certain_sign(bw - xw);
+    if (o == 0 || o == uncertain || ya == uncertain || yb == uncertain) return {};
+    if (ya <= 0) {
+      if (yb > 0 && o > 0) ++winding;
+    } else if (yb <= 0 && o < 0) {
+      --winding;
+    }
+  }
+  if (winding == 0) return {FaceFilter::miss, {}};
+  if (t.lo > span_lo.hi && t.hi < span_hi.lo) return {FaceFilter::blocks, t};
+  if (t.hi < span_lo.lo) return {FaceFilter::below, t};
+  if (t.lo > span_hi.hi) return {FaceFilter::above, t};
+  return {};
+}
 
 template <class N>
 TraceResult<N> trace_line(const SkeletonScene& s, const TraceLine<N>& line, const N& span_lo, const N& span_hi,

@@ -1,10 +1,12 @@
 #include "penumbra/skeleton/point_view.hpp"
 
 #include "penumbra/skeleton/internal/face_location.hpp"
+#include "penumbra/skeleton/internal/line_trace.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <compare>
+#include <limits>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -305,7 +307,10 @@ PointViewer::PointViewer(const SkeletonScene& scene, Predicates predicates)
   m_points.erase(std::unique(m_points.begin(), m_points.end()), m_points.end());
   for (const Point_3& p : m_points) m_points_d.push_back(to_doubles(p));
   for (std::size_t v = 0; v < scene.vertices().size(); ++v) m_vertices_d.push_back(to_doubles(scene.point(static_cast<int>(v))));
-  for (const Segment& seg : m_segments) m_segments_d.push_back({to_doubles(seg.a), to_doubles(seg.b)});
+  for (const Segment& seg : m_segments) {
+    m_segments_d.push_back({to_doubles(seg.a), to_doubles(seg.b)});
+    m_segments_iv.push_back({to_interval(seg.a), to_interval(seg.b)});
+  }
 }
 
 namespace {
@@ -323,6 +328,15 @@ struct Span {
   int segment;
 };
 
+/// A span's ends in intervals, for the filter of candidate directions.
+struct SpanIv {
+  std::pair<Interval, Interval> from, to;
+};
+
+Interval cross2_iv(const std::pair<Interval, Interval>& a, const std::pair<Interval, Interval>& b) {
+  return a.first * b.second - a.second * b.first;
+}
+
 /// A candidate node direction in a swath plane and its 2D coordinates.
 struct Dir {
   Vector_3 d;
@@ -334,6 +348,8 @@ struct PlaneCoords {
   PlaneFrame frame;
   bool inexact = false;
   Double3 b1d{}, b2d{};
+  IntervalVector_3 b1_iv{}, b2_iv{};
+  std::pair<Interval, Interval> of_iv(const IntervalVector_3& d) const { return {dot(d, b1_iv), dot(d, b2_iv)}; }
   Plane2 of(const Vector_3& d) const {
     if (!inexact) return frame.of(d);
     Double3 dd = to_doubles(d);
@@ -353,6 +369,7 @@ struct PointViewer::Trace {
   const Point_3& P;
   const bool inexact;
   const Double3 pd;
+  const IntervalVector_3 P_iv;
   std::vector<int> front;         ///< per face: +1 when P sees its front
   std::vector<Rational> offset;   ///< n·(origin - P)
   std::vector<double> offset_d;   ///< the same in double
@@ -362,7 +379,8 @@ struct PointViewer::Trace {
   PointView out;
 
   Trace(const PointViewer& v, const Point_3& p)
-      : viewer(v), s(*v.m_scene), P(p), inexact(v.m_predicates == Predicates::inexact), pd(to_doubles(p)) {
+      : viewer(v), s(*v.m_scene), P(p), inexact(v.m_predicates == Predicates::inexact), pd(to_doubles(p)),
+        P_iv(to_interval(p)) {
     const std::vector<SkeletonFace>& faces = s.faces();
     out.viewpoint = P;
     front.resize(faces.size());
@@ -403,6 +421,8 @@ struct PointViewer::Trace {
     coords.frame.b2 = cross(m, coords.frame.b1);
     coords.b1d = to_doubles(coords.frame.b1);
     coords.b2d = to_doubles(coords.frame.b2);
+    coords.b1_iv = to_interval(coords.frame.b1);
+    coords.b2_iv = to_interval(coords.frame.b2);
     std::vector<Span> spans;
     for (int g : group) {
       const Segment& seg = viewer.m_segments[static_cast<std::size_t>(g)];
@@ -426,6 +446,25 @@ struct PointViewer::Trace {
     }
   }
 
+  /// The filter of a segment's piercing point: true when, in intervals, the segment certainly
+  /// crosses the plane of normal m and the direction from P to the crossing certainly lies outside
+  /// every span's closed wedge (so the exact construction would be dropped). The direction is
+  /// sa (b - P) - sb (a - P) with sa, sb the ends' sides, oriented by sa - sb.
+  bool certainly_outside_spans(const IntervalVector_3& m_iv, const PlaneCoords& coords,
+                               const std::vector<SpanIv>& spans_iv,
+                               const std::array<IntervalVector_3, 2>& ends) const {
+    const IntervalVector_3 ea = ends[0] - P_iv, eb = ends[1] - P_iv;
+    const Interval sa = dot(m_iv, ea), sb = dot(m_iv, eb);
+    const int orient = certain_sign(sa - sb);
+    if (orient != 1 && orient != -1) return false;
+    IntervalVector_3 d = sa * eb - sb * ea;
+    if (orient < 0) d = Interval::point(-1) * d;
+    const std::pair<Interval, Interval> xy = coords.of_iv(d);
+    for (const SpanIv& sp : spans_iv)
+      if (certain_sign(cross2_iv(sp.from, xy)) != -1 && certain_sign(cross2_iv(xy, sp.to)) != -1) return false;
+    return true;
+  }
+
   /// Candidate node directions in the plane of normal m, in angular order, each once: the points
   /// in the plane and where segments pierce it, within the closed span of some segment.
   std::vector<Dir> directions(const Vector_3& m, const PlaneCoords& coords, const std::vector<Span>& spans) const {
@@ -441,6 +480,11 @@ struct PointViewer::Trace {
       if (in_closed_span(xy)) dirs.push_back({d, std::move(xy)});
     };
     const Double3 md = to_doubles(m);
+    const IntervalVector_3 m_iv = to_interval(m);
+    std::vector<SpanIv> spans_iv;
+    for (const Span& sp : spans)
+      spans_iv.push_back({{to_interval(sp.from.first), to_interval(sp.from.second)},
+                          {to_interval(sp.to.first), to_interval(sp.to.second)}});
     for (std::size_t i = 0; i < viewer.m_points.size(); ++i) {
       if (inexact) {
         if (dot_d(md, sub_d(viewer.m_points_d[i], pd)) == 0) consider(viewer.m_points[i] - P);
@@ -462,6 +506,7 @@ struct PointViewer::Trace {
       } else {
         int fa = filtered_sign(md, ends_d[0], pd), fb = filtered_sign(md, ends_d[1], pd);
         if (fa != 2 && fb != 2 && fa * fb > 0) continue; // both ends strictly on one side
+        if (certainly_outside_spans(m_iv, coords, spans_iv, viewer.m_segments_iv[i])) continue;
         sa = dot(m, seg.a - P);
         sb = dot(m, seg.b - P);
         if (sign(sa) * sign(sb) >= 0) continue;
@@ -482,6 +527,37 @@ struct PointViewer::Trace {
     return dirs;
   }
 
+  /// The faces whose exact test can add a first contact to the line through P along `mid`: the
+  /// interval filter drops faces certainly missed or met behind P, and faces certainly met inside
+  /// beyond another face certainly met inside ahead of P (that one comes first on both sides).
+  std::vector<int> unfiltered_faces(const Vector_3& mid, const std::vector<int>& faces) const {
+    const IntervalVector_3 mid_iv = to_interval(mid);
+    const Interval zero = Interval::point(0);
+    std::vector<int> kept;
+    std::vector<std::pair<int, Interval>> ahead;
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int f : faces) {
+      internal::FilteredFace r = internal::filter_face(s, f, P_iv, mid_iv, zero, zero);
+      switch (r.kind) {
+      case internal::FaceFilter::miss:
+      case internal::FaceFilter::below:
+        break;
+      case internal::FaceFilter::above:
+        ahead.emplace_back(f, r.t);
+        nearest = std::min(nearest, r.t.hi);
+        break;
+      case internal::FaceFilter::blocks: // cannot happen with an empty span
+      case internal::FaceFilter::unsure:
+        kept.push_back(f);
+        break;
+      }
+    }
+    for (const auto& [f, t] : ahead)
+      if (t.lo <= nearest) kept.push_back(f);
+    std::sort(kept.begin(), kept.end());
+    return kept;
+  }
+
   /// The faces the line through P along `mid` (in the plane of normal m) meets ahead of P, and the
   /// sides of the plane on which nearby lines meet them too.
   std::vector<Contact> contacts_along(const Vector_3& m, const Vector_3& mid) {
@@ -490,7 +566,8 @@ struct PointViewer::Trace {
     std::vector<Contact> contacts;
     std::vector<int> near;
     if (use_bvh) near = s.faces_near_line(pd, to_doubles(mid));
-    const std::vector<int>& candidates = use_bvh ? near : all_faces;
+    std::vector<int> candidates = use_bvh ? std::move(near) : all_faces;
+    if (!inexact) candidates = unfiltered_faces(mid, candidates);
     const Double3 md = to_doubles(m);
     for (int f : candidates) {
       const SkeletonFace& face = faces[static_cast<std::size_t>(f)];

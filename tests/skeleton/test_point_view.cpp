@@ -483,4 +483,12 @@ TEST_CASE("inexact predicates: equal on small integers, broken on the degenerate
   VertexLinkCheck c = check_vertex_links(loose);
   CHECK_FALSE(c.violations.empty());
   CHECK(check_vertex_links(*s->viewer).violations.empty());
+  // On threads: the same totals and the same violations in the same order
+  for (unsigned threads : {2u, 4u}) {
+    VertexLinkCheck t = check_vertex_links(loose, threads);
+    CHECK(t.vertices == c.vertices);
+    CHECK(t.arcs == c.arcs);
+    CHECK(t.links == c.links);
+    CHECK(t.violations == c.violations);
+  }
 }

@@ -20,12 +20,13 @@ namespace penumbra {
 /// - every polygon's arcs close into loops on its plane (the region is well formed).
 std::vector<std::string> check_point_view(const PointViewer& viewer, const PointView& view);
 
-/// The links of every scene vertex, checked, with their totals.
+/// The links of every scene vertex, checked, with their totals; the views on `threads` threads (0:
+/// one per core), the same totals and violations, in vertex order, whatever the count.
 struct VertexLinkCheck {
   std::size_t vertices = 0, arcs = 0, links = 0; ///< views, arcs in them, (vertex, polygon) links
   std::vector<std::string> violations;
 };
-VertexLinkCheck check_vertex_links(const PointViewer& viewer);
+VertexLinkCheck check_vertex_links(const PointViewer& viewer, unsigned threads = 1);
 
 /// Violations of the nodes' invariants (SkeletonNodes::is_valid), one per line.
 std::vector<std::string> check_nodes(const SkeletonNodes& nodes);

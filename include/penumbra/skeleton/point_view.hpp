@@ -108,6 +108,8 @@ private:
   /// The same rounded to double, for filters that decide a sign only when rounding cannot change it
   std::vector<std::array<double, 3>> m_points_d, m_vertices_d;
   std::vector<std::array<std::array<double, 3>, 2>> m_segments_d;
+  /// The segments' end points' enclosures, for the interval filters
+  std::vector<std::array<IntervalVector_3, 2>> m_segments_iv;
 };
 
 } // namespace penumbra

@@ -76,6 +76,30 @@ extern template TraceResult<QuadraticNumber> trace_line(const SkeletonScene&, co
 
 } // namespace penumbra
 
+namespace penumbra::internal {
+
+/// What the interval filter decides about a candidate face.
+enum class FaceFilter {
+  miss,   ///< certainly not met (parallel off its plane, or crossing its plane outside it)
+  blocks, ///< certainly crossed inside, strictly within the span: the line is blocked
+  below,  ///< certainly crossed inside, strictly before the span
+  above,  ///< certainly crossed inside, strictly after the span
+  unsure, ///< some sign is uncertain or zero (a contact, a degeneracy): decided exactly
+};
+
+struct FilteredFace {
+  FaceFilter kind = FaceFilter::unsure;
+  Interval t;
+};
+
+/// The exact face test of trace_line evaluated in interval arithmetic for the line p + t d: the same
+/// signs in the same order, so every certain outcome is the exact one; blocks, below and above
+/// place the crossing relative to the span [span_lo, span_hi]. No allocation.
+FilteredFace filter_face(const SkeletonScene& s, int f, const IntervalVector_3& p, const IntervalVector_3& d,
+                         const Interval& span_lo, const Interval& span_hi);
+
+} // namespace penumbra::internal
+
 namespace penumbra {
 
 /// For a line lying in the plane of face f: the smallest and largest parameter of its common points
