@@ -6,10 +6,15 @@ function(penumbra_module name)
   target_link_libraries(penumbra_${name} PUBLIC ${M_DEPS} PRIVATE penumbra_warnings penumbra_fp)
 endfunction()
 
+# What every module may use: progress lines (parallel.hpp is header-only)
+penumbra_module(base
+  SOURCES progress.cpp
+  DEPS Threads::Threads)
+
 penumbra_module(exact
   SOURCES exact/rational.cpp exact/point.cpp exact/predicates.cpp exact/polygon_2.cpp
           exact/quadratic_number.cpp exact/plucker.cpp exact/lines_through_four.cpp exact/interval.cpp
-  DEPS PkgConfig::GMPXX CGAL::CGAL ${MPFR_LIBRARY} Threads::Threads)
+  DEPS penumbra_base PkgConfig::GMPXX CGAL::CGAL ${MPFR_LIBRARY} Threads::Threads)
 
 # The default scene, compiled in (scene/cornell_box.hpp); reconfigures when the files change
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
@@ -73,7 +78,7 @@ penumbra_module(mesh
 
 # The library as a whole: what the CLI, tests and fuzzers link.
 add_library(penumbra INTERFACE)
-target_link_libraries(penumbra INTERFACE penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
+target_link_libraries(penumbra INTERFACE penumbra_base penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
   penumbra_skeleton)
 
 add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/events.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp cli/reference.cpp cli/view.cpp)

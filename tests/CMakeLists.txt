@@ -10,6 +10,7 @@ add_executable(penumbra_tests
   exact/test_plucker.cpp
   exact/test_lines_through_four.cpp
   exact/test_interval.cpp
+  exact/test_progress.cpp
   skeleton/test_nodes.cpp
   skeleton/test_point_view.cpp
   scene/test_loader.cpp

@@ -14,6 +14,7 @@ void register_bench(CLI::App& app, Outcome& outcome) {
   auto* opts = &options;
   cmd->add_option("NAME", opts->name, "Benchmark name: ff, views, solve, mesh or skeleton")->required();
   cmd->add_flag("--json", opts->json, "Print the results as JSON instead of a table");
+  cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   cmd->add_option("--out", opts->out, "Folder for the CSV files and plots")->capture_default_str();
   auto* points = cmd->add_option("--points", opts->points, "Receiver points (bench views: per source, default 1000)")
                      ->check(CLI::Range(1, 1000000))

@@ -15,6 +15,7 @@ struct BenchOptions {
   int points = 200;
   std::uint64_t seed = 1;
   bool json = false;
+  bool quiet = false; ///< no progress on stderr
 };
 
 /// Fig. 10 of the paper on this machine: exact form factors (view + contour, and from a stored

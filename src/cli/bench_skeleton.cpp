@@ -9,6 +9,7 @@
 #include "bench.hpp"
 #include "commands.hpp"
 
+#include "penumbra/parallel.hpp"
 #include "penumbra/io/svg_plot.hpp"
 #include "penumbra/scene/furnished_room.hpp"
 #include "penumbra/skeleton/check.hpp"
@@ -111,8 +112,14 @@ std::vector<PointView> measure_exact(Row& r, Skeleton& skeleton) {
   std::size_t heap1 = heap_in_use();
   auto t2 = Clock::now();
   PointViewer& viewer = skeleton.point_viewer();
-  std::vector<PointView> views;
-  for (std::size_t v = 0; v < sk.vertices().size(); ++v) views.push_back(viewer.view(sk.point(static_cast<int>(v))));
+  std::vector<PointView> views(sk.vertices().size());
+  {
+    PhaseProgress meter(&skeleton.options().progress, "vertex links", views.size(), "vertices");
+    parallel_for(views.size(), resolve_threads(skeleton.options().threads), [&](std::size_t v, unsigned) {
+      views[v] = viewer.view(sk.point(static_cast<int>(v)));
+      meter.advance();
+    });
+  }
   auto t3 = Clock::now();
   r.link_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap1);
   r.link_seconds = std::chrono::duration<double>(t3 - t2).count();
@@ -127,8 +134,11 @@ std::vector<PointView> measure_exact(Row& r, Skeleton& skeleton) {
 
 /// The nodes and arcs with their line traces in double, checked by the exact checker and compared
 /// with the exact nodes.
-void measure_inexact_skeleton(Row& r, const Scene& scene, const SkeletonNodes& exact_nodes) {
-  Skeleton inexact(scene, SkeletonOptions{Predicates::inexact, 0});
+void measure_inexact_skeleton(Row& r, const Scene& scene, const SkeletonNodes& exact_nodes,
+                              const SkeletonOptions& exact_options) {
+  SkeletonOptions options = exact_options;
+  options.predicates = Predicates::inexact;
+  Skeleton inexact(scene, options);
   std::size_t h0 = heap_in_use();
   const SkeletonNodes& inodes = inexact.nodes();
   r.inexact_node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h0);
@@ -157,14 +167,14 @@ void measure_inexact_links(Row& r, Skeleton& skeleton, const std::vector<PointVi
   PointViewer& viewer = skeleton.point_viewer();
   PointViewer inexact(sk, Predicates::inexact);
   auto t4 = Clock::now();
-  std::vector<std::optional<PointView>> inexact_views;
-  for (std::size_t v = 0; v < sk.vertices().size(); ++v) {
+  std::vector<std::optional<PointView>> inexact_views(sk.vertices().size());
+  parallel_for(inexact_views.size(), resolve_threads(skeleton.options().threads), [&](std::size_t v, unsigned) {
     try {
-      inexact_views.push_back(inexact.view(sk.point(static_cast<int>(v))));
+      inexact_views[v] = inexact.view(sk.point(static_cast<int>(v)));
     } catch (const std::logic_error&) {
-      inexact_views.emplace_back(); // the view itself failed: one violation
+      // the view itself failed: one violation
     }
-  }
+  });
   auto t5 = Clock::now();
   r.inexact_link_seconds = std::chrono::duration<double>(t5 - t4).count();
   for (std::size_t v = 0; v < inexact_views.size(); ++v) {
@@ -307,15 +317,17 @@ int bench_skeleton(const BenchOptions& o) {
     Row r;
     r.copies = copies;
     Scene scene = replicate(room, copies, step);
-    Skeleton skeleton(scene);
+    SkeletonOptions options;
+    if (!o.quiet) options.progress = [](const std::string& line) { std::cerr << line << '\n'; };
+    Skeleton skeleton(scene, options);
     r.polygons = scene.polygons.size();
     r.vertices = skeleton.skeleton_scene().vertices().size();
     r.edges = skeleton.skeleton_scene().edges().size();
     const std::vector<PointView> views = measure_exact(r, skeleton);
-    measure_inexact_skeleton(r, scene, skeleton.nodes());
+    measure_inexact_skeleton(r, scene, skeleton.nodes(), options);
     measure_inexact_links(r, skeleton, views);
     rows.push_back(r);
-    if (!o.json)
+    if (!o.json && !o.quiet)
       std::cerr << "penumbra bench skeleton: " << copies << " room(s): nodes " << r.node_seconds << " s, arcs "
                 << r.arc_seconds << " s, links " << r.link_seconds << " s\n";
   }

@@ -18,7 +18,7 @@ namespace {
 
 struct SkeletonCliOptions {
   std::string scene, predicates = "exact";
-  bool json = false, check = false, two_sided = false;
+  bool json = false, check = false, two_sided = false, quiet = false;
   int threads = 0;
 };
 
@@ -37,8 +37,11 @@ SkeletonOptions skeleton_options(const SkeletonCliOptions& o) {
   if (o.threads < 0 || o.threads > 1024)
     throw InputError(FileLoc{"penumbra skeleton", 0, 0}, "bad_option",
                      "--threads: " + std::to_string(o.threads) + " is not between 0 (one per core) and 1024");
-  return SkeletonOptions{o.predicates == "exact" ? Predicates::exact : Predicates::inexact,
-                         static_cast<unsigned>(o.threads)};
+  SkeletonOptions options;
+  options.predicates = o.predicates == "exact" ? Predicates::exact : Predicates::inexact;
+  options.threads = static_cast<unsigned>(o.threads);
+  if (!o.quiet) options.progress = [](const std::string& line) { std::cerr << line << '\n'; };
+  return options;
 }
 
 /// Nodes, arcs, the vertex links and (with --check) the consistency checker.
@@ -49,7 +52,7 @@ SkeletonRun build_and_check(Skeleton& skeleton, bool check) {
   run.nodes = skeleton.node_seconds();
   run.arcs = skeleton.arc_seconds();
   const auto t0 = std::chrono::steady_clock::now();
-  run.links = check_vertex_links(skeleton.point_viewer(), skeleton.options().threads);
+  run.links = check_vertex_links(skeleton.point_viewer(), skeleton.options().threads, skeleton.options().progress);
   run.link_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.violations = check_nodes(nodes);
   if (check) {
@@ -183,7 +186,8 @@ void register_skeleton(CLI::App& app, Outcome& outcome) {
                   "exact, or inexact: the line traces of the nodes and arcs and the vertex links' predicates in double, to measure what exactness buys")
       ->capture_default_str();
   cmd->add_flag("--check", options.check, "Run the consistency checker (exit 3 on a violation)");
-  cmd->add_option("--threads", options.threads, "Threads for the node loops and the vertex links (0: one per core; the same output whatever the count)");
+  cmd->add_option("--threads", options.threads, "Threads for the node loops, the arcs and the vertex links (0: one per core; the same output whatever the count)");
+  cmd->add_flag("--quiet", options.quiet, "No progress on stderr");
   cmd->add_flag("--two-sided", options.two_sided, two_sided_help);
   cmd->callback([&outcome] { outcome.code = run_skeleton(options); });
 }

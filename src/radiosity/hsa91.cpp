@@ -4,6 +4,7 @@
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/formfactor/ray_caster.hpp"
 #include "penumbra/view/shaft.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/scene/internal/polygon_split.hpp"
 
 #include <algorithm>
@@ -474,32 +475,39 @@ Hsa91Result Solver::run() {
 
   // Which polygon pairs exchange light, and which of those can be blocked (exact shaft test)
   std::size_t np = m_scene.polygons.size();
-  for (std::size_t a = 0; a < np; ++a)
-    for (std::size_t b = 0; b < np; ++b) {
-      if (a == b) continue;
-      if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
-        if (a < b) ++m_stats.pairs_facing_away;
-        continue;
+  {
+    PhaseProgress shafts(&m_progress, "hsa91 shafts", np, "polygons");
+    for (std::size_t a = 0; a < np; ++a, shafts.advance())
+      for (std::size_t b = 0; b < np; ++b) {
+        if (a == b) continue;
+        if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
+          if (a < b) ++m_stats.pairs_facing_away;
+          continue;
+        }
+        bool occludable;
+        long reverse = pair_key(static_cast<int>(b), static_cast<int>(a));
+        if (m_pair_occludable.count(reverse)) occludable = m_pair_occludable[reverse];
+        else {
+          occludable = !m_o.shaft_culling || m_shafts.may_be_occluded(static_cast<int>(a), static_cast<int>(b));
+          ++m_stats.pairs_facing;
+          ++(occludable ? m_stats.pairs_maybe_occluded : m_stats.pairs_unoccluded);
+        }
+        m_pair_occludable[pair_key(static_cast<int>(a), static_cast<int>(b))] = occludable;
       }
-      bool occludable;
-      long reverse = pair_key(static_cast<int>(b), static_cast<int>(a));
-      if (m_pair_occludable.count(reverse)) occludable = m_pair_occludable[reverse];
-      else {
-        occludable = !m_o.shaft_culling || m_shafts.may_be_occluded(static_cast<int>(a), static_cast<int>(b));
-        ++m_stats.pairs_facing;
-        ++(occludable ? m_stats.pairs_maybe_occluded : m_stats.pairs_unoccluded);
-      }
-      m_pair_occludable[pair_key(static_cast<int>(a), static_cast<int>(b))] = occludable;
-    }
+  }
   lap("shafts");
 
   // Initial links: every root of every receiver to every root of every source it faces
   bool any_reflector = false;
   for (const Element& e : m_elements) any_reflector = any_reflector || mean(e.rho) > 0;
-  for (const auto& [key, occludable] : m_pair_occludable) {
-    int a = static_cast<int>(key / static_cast<long>(np)), b = static_cast<int>(key % static_cast<long>(np));
-    for (int r : m_roots[static_cast<std::size_t>(a)])
-      for (int s : m_roots[static_cast<std::size_t>(b)]) refine(r, s);
+  {
+    PhaseProgress initial(&m_progress, "hsa91 initial links", m_pair_occludable.size(), "polygon pairs");
+    for (const auto& [key, occludable] : m_pair_occludable) {
+      int a = static_cast<int>(key / static_cast<long>(np)), b = static_cast<int>(key % static_cast<long>(np));
+      for (int r : m_roots[static_cast<std::size_t>(a)])
+        for (int s : m_roots[static_cast<std::size_t>(b)]) refine(r, s);
+      initial.advance();
+    }
   }
   lap("initial_links");
 

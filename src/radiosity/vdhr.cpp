@@ -233,9 +233,11 @@ private:
   /// The Visibility Skeleton's nodes and the pair query read off them (paper sec. 4.1): which
   /// polygon pairs no line joins, so that they get no link.
   void find_visible_pairs() {
-    Skeleton skeleton(m_scene, SkeletonOptions{m_o.inexact ? Predicates::inexact : Predicates::exact,
-                                               static_cast<unsigned>(m_o.threads)},
-                      m_contacts);
+    SkeletonOptions options;
+    options.predicates = m_o.inexact ? Predicates::inexact : Predicates::exact;
+    options.threads = static_cast<unsigned>(m_o.threads);
+    options.progress = m_progress;
+    Skeleton skeleton(m_scene, options, m_contacts);
     m_stats.skeleton_nodes = skeleton.nodes().nodes().size();
     m_pairs = skeleton.visible_pairs();
   }

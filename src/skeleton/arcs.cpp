@@ -1,5 +1,8 @@
 #include "penumbra/skeleton/arcs.hpp"
 
+#include "penumbra/parallel.hpp"
+#include "penumbra/progress.hpp"
+
 #include "penumbra/exact/plucker.hpp"
 #include "penumbra/skeleton/internal/trace_refs.hpp"
 #include "penumbra/skeleton/internal/line_trace.hpp"
@@ -7,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -41,6 +45,20 @@ std::uint64_t ArcCounts::total() const {
   std::uint64_t t = 0;
   for (std::uint64_t c : by_type) t += c;
   return t;
+}
+
+void ArcCounts::add(const ArcCounts& o) {
+  for (std::size_t t = 0; t < arc_type_count; ++t) {
+    by_type[t] += o.by_type[t];
+    supports[t] += o.supports[t];
+  }
+  by_tag.add(o.by_tag);
+  degenerate_supports += o.degenerate_supports;
+  lines_traced += o.lines_traced;
+  filter_faces += o.filter_faces;
+  filter_exact += o.filter_exact;
+  coincident_nodes += o.coincident_nodes;
+  inexact_failures += o.inexact_failures;
 }
 
 namespace {
@@ -174,8 +192,10 @@ public:
     }
   }
 
-  /// The arcs of the catalogues of the nodes `from` names (all if empty).
-  void run(std::vector<Arc>& arcs, ArcCounts& counts, const std::vector<int>& from = {}) {
+  /// The arcs of the catalogues of the nodes `from` names (all if empty), in the order of their
+  /// supports; the supports traced on `threads` threads, each into its own list, then joined.
+  void run(std::vector<Arc>& arcs, ArcCounts& counts, const std::vector<int>& from = {}, unsigned threads = 1,
+           const ProgressSink* progress = nullptr) {
     std::set<ArcSupport> supports;
     if (from.empty())
       for (const Node& n : m_nodes)
@@ -183,7 +203,24 @@ public:
     for (int i : from)
       for (const ArcSupport& a : SkeletonArcs::catalogue(m_s, m_plane_of, m_nodes[static_cast<std::size_t>(i)]))
         supports.insert(a);
-    for (const ArcSupport& a : supports) support_arcs(a, arcs, counts);
+    PhaseProgress meter(progress, "arcs", supports.size(), "supports");
+    if (threads <= 1) {
+      for (const ArcSupport& a : supports) {
+        support_arcs(a, arcs, counts);
+        meter.advance();
+      }
+      return;
+    }
+    const std::vector<ArcSupport> list(supports.begin(), supports.end());
+    std::vector<std::pair<std::vector<Arc>, ArcCounts>> found(list.size());
+    parallel_for(list.size(), threads, [&](std::size_t i, unsigned) {
+      support_arcs(list[i], found[i].first, found[i].second);
+      meter.advance();
+    });
+    for (auto& [a, c] : found) {
+      std::move(a.begin(), a.end(), std::back_inserter(arcs));
+      counts.add(c);
+    }
   }
 
   /// The arcs of one support, appended to `arcs`.
@@ -574,11 +611,13 @@ std::vector<Arc> SkeletonArcs::between(const SkeletonScene& scene, const Skeleto
   return LazyArcs(scene, nodes).between(p, q);
 }
 
-SkeletonArcs SkeletonArcs::build(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates) {
+SkeletonArcs SkeletonArcs::build(const SkeletonScene& scene, const SkeletonNodes& nodes, Predicates predicates,
+                                 unsigned threads, const ProgressSink& progress) {
   auto t0 = std::chrono::steady_clock::now();
   SkeletonArcs out;
   out.m_plane_of = face_planes(scene);
-  Builder(scene, nodes, out.m_plane_of, predicates).run(out.m_arcs, out.m_counts);
+  Builder(scene, nodes, out.m_plane_of, predicates).run(out.m_arcs, out.m_counts, {}, resolve_threads(threads),
+                                                              &progress);
   out.m_node_arcs.resize(nodes.nodes().size());
   out.m_polygon_links.resize(scene.faces().size());
   out.m_vertex_links.resize(scene.vertices().size());

@@ -1,6 +1,7 @@
 #include "penumbra/skeleton/check.hpp"
 
 #include "penumbra/parallel.hpp"
+#include "penumbra/progress.hpp"
 
 #include "penumbra/skeleton/internal/line_trace.hpp"
 #include "penumbra/skeleton/internal/tangency.hpp"
@@ -110,32 +111,45 @@ std::vector<std::string> check_point_view(const PointViewer& viewer, const Point
   return out;
 }
 
-VertexLinkCheck check_vertex_links(const PointViewer& viewer, unsigned threads) {
+namespace {
+
+/// One vertex's part of check_vertex_links.
+struct VertexLink {
+  bool viewed = false;
+  std::size_t arcs = 0, links = 0;
+  std::vector<std::string> violations;
+};
+
+VertexLink check_vertex_link(const PointViewer& viewer, std::size_t v) {
   const SkeletonScene& s = viewer.skeleton_scene();
+  VertexLink one;
+  if (s.vertices()[v].faces.empty()) return one;
+  PointView view;
+  try {
+    view = viewer.view(s.point(static_cast<int>(v)));
+  } catch (const std::logic_error& e) {
+    one.violations.push_back("vertex " + std::to_string(v) + ": " + e.what());
+    return one;
+  }
+  one.viewed = true;
+  one.arcs = view.arcs.size();
+  one.links = view.arcs_of.size();
+  for (std::string& w : check_point_view(viewer, view)) one.violations.push_back("vertex " + std::to_string(v) + ": " + w);
+  return one;
+}
+
+} // namespace
+
+VertexLinkCheck check_vertex_links(const PointViewer& viewer, unsigned threads, const ProgressSink& progress) {
   // Each vertex's view and its findings, computed on threads, then summed in vertex order
-  struct One {
-    bool viewed = false;
-    std::size_t arcs = 0, links = 0;
-    std::vector<std::string> violations;
-  };
-  std::vector<One> per_vertex(s.vertices().size());
+  std::vector<VertexLink> per_vertex(viewer.skeleton_scene().vertices().size());
+  PhaseProgress meter(&progress, "vertex links", per_vertex.size(), "vertices");
   parallel_for(per_vertex.size(), resolve_threads(threads), [&](std::size_t v, unsigned) {
-    if (s.vertices()[v].faces.empty()) return;
-    One& one = per_vertex[v];
-    PointView view;
-    try {
-      view = viewer.view(s.point(static_cast<int>(v)));
-    } catch (const std::logic_error& e) {
-      one.violations.push_back("vertex " + std::to_string(v) + ": " + e.what());
-      return;
-    }
-    one.viewed = true;
-    one.arcs = view.arcs.size();
-    one.links = view.arcs_of.size();
-    for (std::string& w : check_point_view(viewer, view)) one.violations.push_back("vertex " + std::to_string(v) + ": " + w);
+    per_vertex[v] = check_vertex_link(viewer, v);
+    meter.advance();
   });
   VertexLinkCheck out;
-  for (One& one : per_vertex) {
+  for (VertexLink& one : per_vertex) {
     out.vertices += one.viewed;
     out.arcs += one.arcs;
     out.links += one.links;

@@ -1,6 +1,7 @@
 #include "penumbra/skeleton/node_finder.hpp"
 
 #include "penumbra/parallel.hpp"
+#include "penumbra/progress.hpp"
 
 #include "penumbra/exact/lines_through_four.hpp"
 #include "penumbra/exact/plucker.hpp"
@@ -94,8 +95,10 @@ private:
   /// Runs step(i, out, worker) for every i in [0, n) on the finder's threads (each i once, taken
   /// in turn), then merges the steps' findings in the order of i: the result is that of one
   /// thread whatever the thread count. `worker` (below the thread count) names per-thread state.
+  /// Progress lines name the loop (`phase`) and what i counts (`what`); their estimate takes step
+  /// i's cost as proportional to (n - i)^cost_power (the loops over j > i, k > j ...).
   template <class Step>
-  void run_loop(std::size_t n, Step&& step);
+  void run_loop(std::size_t n, Step&& step, const char* phase, const char* what, int cost_power = 0);
   /// Appends one step's findings, dropping a node whose line and generators an earlier node has.
   void merge(Found&& f);
 
@@ -147,9 +150,16 @@ private:
 };
 
 template <class Step>
-void Finder::run_loop(std::size_t n, Step&& step) {
+void Finder::run_loop(std::size_t n, Step&& step, const char* phase, const char* what, int cost_power) {
   std::vector<Found> steps(n);
-  parallel_for(n, m_threads, [&](std::size_t i, unsigned worker) { step(i, steps[i], worker); });
+  auto cost = [&](std::size_t i) { return std::pow(static_cast<double>(n - i), cost_power); };
+  double total = 0;
+  for (std::size_t i = 0; i < n; ++i) total += cost(i);
+  PhaseProgress progress(&m_opt.progress, phase, n, what, total);
+  parallel_for(n, m_threads, [&](std::size_t i, unsigned worker) {
+    step(i, steps[i], worker);
+    progress.advance(1, cost(i));
+  });
   for (Found& f : steps) merge(std::move(f));
 }
 
@@ -277,7 +287,7 @@ void Finder::vv() {
       const Point_3 &a = m_s.point(static_cast<int>(i)), &b = m_s.point(static_cast<int>(j));
       consider_rational(out, a, b - a, {Rational(0), Rational(1)});
     }
-  });
+  }, "nodes vv", "vertices", 1);
 }
 
 void Finder::vee() {
@@ -331,7 +341,7 @@ void Finder::vee() {
             out, p, d, {Rational(0), Rational(dot(*r.on_first - p, d) / dd), Rational(dot(*r.on_second - p, d) / dd)});
       }
     }
-  });
+  }, "nodes vee", "vertices");
 }
 
 void Finder::find_enclosures() {
@@ -644,7 +654,7 @@ void Finder::e4() {
         e4_triple(out, search, i, j, k);
       });
     });
-  });
+  }, "nodes e4", "edges", 3);
 }
 
 void Finder::e4_triple(Found& out, E4Search& search, std::size_t i, std::size_t j, std::size_t k) const {
@@ -829,7 +839,7 @@ void Finder::face_nodes() {
       for (std::size_t j = i + 1; j < pierce.size(); ++j)
         if (!(pierce[i] == pierce[j]) && !separated(sides[i], sides[j]))
           consider_rational(out, pierce[i], pierce[j] - pierce[i], {Rational(0), Rational(1)});
-  });
+  }, "nodes fve, fee", "faces");
   // FF: the line common to two face planes, where it meets both faces
   run_loop(faces.size(), [&](std::size_t f, Found& out, unsigned) {
     for (std::size_t g = f + 1; g < faces.size(); ++g) {
@@ -847,7 +857,7 @@ void Finder::face_nodes() {
           lo <= hi ? std::vector<Rational>{Rational((lo + hi) / 2)} : std::vector<Rational>{hi, lo};
       consider_rational(out, line.p, d, ts);
     }
-  });
+  }, "nodes ff", "faces", 1);
 }
 
 } // namespace

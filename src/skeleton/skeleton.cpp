@@ -24,6 +24,7 @@ const SkeletonNodes& Skeleton::nodes() {
     NodeFinderOptions finder;
     finder.predicates = m_options.predicates;
     finder.threads = m_options.threads;
+    finder.progress = m_options.progress;
     m_nodes = SkeletonNodes::find(m_skeleton_scene, finder);
     m_node_seconds = seconds_since(t0);
   }
@@ -34,7 +35,7 @@ const SkeletonArcs& Skeleton::arcs() {
   if (!m_arcs) {
     const SkeletonNodes& n = nodes();
     const auto t0 = std::chrono::steady_clock::now();
-    m_arcs = SkeletonArcs::build(m_skeleton_scene, n, m_options.predicates);
+    m_arcs = SkeletonArcs::build(m_skeleton_scene, n, m_options.predicates, m_options.threads, m_options.progress);
     m_arc_seconds = seconds_since(t0);
   }
   return *m_arcs;

@@ -39,6 +39,10 @@ TEST_CASE("skeleton --check: exit 0 when consistent, 3 with each violation named
   RunResult bad = run_cli("skeleton --predicates sloppy " + scene);
   CHECK(bad.status == 2);
   CHECK(bad.err.find("--predicates") != std::string::npos);
+  // Progress goes to stderr only for phases over a second, and never with --quiet
+  RunResult quiet = run_cli("skeleton --quiet --json " + scene);
+  CHECK(quiet.status == 0);
+  CHECK(quiet.err.empty());
 }
 
 TEST_CASE("check on the Cornell box", "[cli][cornell]") {

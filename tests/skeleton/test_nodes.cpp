@@ -115,6 +115,13 @@ struct Built {
   SkeletonNodes nodes;
 };
 
+/// The reference finder: every face tested for every line, without the BVH or its filter.
+NodeFinderOptions all_faces_options() {
+  NodeFinderOptions o;
+  o.use_bvh = false;
+  return o;
+}
+
 std::unique_ptr<Built> build(const std::string& obj, const NodeFinderOptions& options = {},
                              const MtlResolver& mtl = standard_mtl()) {
   auto b = std::make_unique<Built>();
@@ -766,7 +773,7 @@ TEST_CASE("node and arc counts are invariant under exact motions", "[skeleton][n
 
 TEST_CASE("the BVH proposes every face the exact trace needs", "[skeleton][nodes]") {
   for (const std::string& text : {std::string(triangle_over_square), cube_on_floor()}) {
-    auto with = build(text), without = build(text, NodeFinderOptions{false, true});
+    auto with = build(text), without = build(text, all_faces_options());
     require_same_nodes(with->nodes, without->nodes);
   }
 }
@@ -912,11 +919,12 @@ TEST_CASE("every scene file: nodes check independently, the BVH changes nothing"
     b.nodes = SkeletonNodes::find(*b.skeleton);
     check_all(b);
     if (i % reference_stride == 0)
-      require_same_nodes(b.nodes, SkeletonNodes::find(*b.skeleton, NodeFinderOptions{false, true}));
+      require_same_nodes(b.nodes, SkeletonNodes::find(*b.skeleton, all_faces_options()));
   }
 }
 
-TEST_CASE("the node finder's threads: the same nodes, in the same order, whatever their count", "[skeleton][nodes][threads]") {
+TEST_CASE("the node finder's and the arcs' threads: the same nodes and arcs, in the same order, whatever their count",
+          "[skeleton][nodes][threads]") {
   // Each loop's steps run on the threads and are merged in the order of their outer index, so the
   // nodes, their exact lines and parameters and the counters are those of one thread.
   std::vector<std::string> names{"degenerate_scenes/box_in_box.obj", "degenerate_scenes/tiled_floor_2x2.obj",
@@ -943,6 +951,25 @@ TEST_CASE("the node finder's threads: the same nodes, in the same order, whateve
       }
       CHECK(nodes.counts().lines_traced == reference.counts().lines_traced);
       CHECK(nodes.counts().filter_exact == reference.counts().filter_exact);
+    }
+    // The global arcs on threads: each support traced into its own list, joined in support order
+    SkeletonArcs arcs = SkeletonArcs::build(s, reference, Predicates::exact, 1);
+    for (unsigned threads : {2u, 4u}) {
+      SkeletonArcs many = SkeletonArcs::build(s, reference, Predicates::exact, threads);
+      require_same_arc_counts(arcs.counts(), many.counts());
+      CHECK(many.counts().lines_traced == arcs.counts().lines_traced);
+      CHECK(many.counts().supports == arcs.counts().supports);
+      CHECK(many.counts().coincident_nodes == arcs.counts().coincident_nodes);
+      REQUIRE(many.arcs().size() == arcs.arcs().size());
+      for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
+        const Arc &a = arcs.arcs()[i], &b = many.arcs()[i];
+        CHECK(a.support == b.support);
+        CHECK(a.nodes == b.nodes);
+        CHECK(a.point == b.point);
+        CHECK(a.direction == b.direction);
+        CHECK(a.extremities == b.extremities);
+        CHECK(a.tags == b.tags);
+      }
     }
   }
 }

@@ -43,6 +43,9 @@ constexpr std::string_view to_string(Degeneracy d) {
 class DegeneracyCounts {
 public:
   void add(Degeneracy d, std::uint64_t n = 1) { m_counts[static_cast<std::size_t>(d)] += n; }
+  void add(const DegeneracyCounts& o) {
+    for (std::size_t i = 0; i < m_counts.size(); ++i) m_counts[i] += o.m_counts[i];
+  }
   std::uint64_t operator[](Degeneracy d) const { return m_counts[static_cast<std::size_t>(d)]; }
   static constexpr std::array<Degeneracy, degeneracy_count> all() {
     return {Degeneracy::aligned_vertices,      Degeneracy::many_edges,

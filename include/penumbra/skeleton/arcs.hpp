@@ -7,6 +7,7 @@
 // the polygons at the ends of the free segment as its extremities. docs/design.md, "Skeleton arcs".
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/skeleton/predicates_mode.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
 
@@ -75,6 +76,8 @@ struct ArcCounts {
   std::uint64_t inexact_failures = 0; ///< inexact mode: interval lines whose trace in double failed
   std::uint64_t operator[](ArcType t) const { return by_type[static_cast<std::size_t>(t)]; }
   std::uint64_t total() const;
+  /// Adds another count (the findings of another support).
+  void add(const ArcCounts& o);
 };
 
 class SkeletonArcs {
@@ -83,8 +86,11 @@ public:
   /// Cost: O(N k) supports for N nodes of at most k catalogue entries, each sorted and one exact
   /// trace (BVH candidates) per interval.
   /// Inexact predicates: each interval's line (constructed exactly) traced in double.
+  /// Threads (0: one per core): the supports are traced in parallel; the arcs, their order and
+  /// the counts do not depend on the count. Progress: lines when it takes more than a second.
   static SkeletonArcs build(const SkeletonScene& scene, const SkeletonNodes& nodes,
-                            Predicates predicates = Predicates::exact);
+                            Predicates predicates = Predicates::exact, unsigned threads = 1,
+                            const ProgressSink& progress = {});
 
   const std::vector<Arc>& arcs() const { return m_arcs; }
   const ArcCounts& counts() const { return m_counts; }

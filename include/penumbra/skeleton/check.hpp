@@ -2,6 +2,7 @@
 // The consistency checker of `penumbra skeleton --check` (paper sec. 2, DDP97): invariants of the nodes
 // and of every vertex's links (paper sec. 2.1), each violation described in words. Exact.
 
+#include "penumbra/progress.hpp"
 #include "penumbra/skeleton/arcs.hpp"
 #include "penumbra/skeleton/node_finder.hpp"
 #include "penumbra/skeleton/point_view.hpp"
@@ -21,12 +22,13 @@ namespace penumbra {
 std::vector<std::string> check_point_view(const PointViewer& viewer, const PointView& view);
 
 /// The links of every scene vertex, checked, with their totals; the views on `threads` threads (0:
-/// one per core), the same totals and violations, in vertex order, whatever the count.
+/// one per core), the same totals and violations, in vertex order, whatever the count; progress
+/// lines when it takes more than a second.
 struct VertexLinkCheck {
   std::size_t vertices = 0, arcs = 0, links = 0; ///< views, arcs in them, (vertex, polygon) links
   std::vector<std::string> violations;
 };
-VertexLinkCheck check_vertex_links(const PointViewer& viewer, unsigned threads = 1);
+VertexLinkCheck check_vertex_links(const PointViewer& viewer, unsigned threads = 1, const ProgressSink& progress = {});
 
 /// Violations of the nodes' invariants (SkeletonNodes::is_valid), one per line.
 std::vector<std::string> check_nodes(const SkeletonNodes& nodes);

@@ -4,6 +4,7 @@
 // edges allow the identification of VEE and E4 nodes"), each candidate line traced exactly.
 
 #include "penumbra/skeleton/node.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/skeleton/predicates_mode.hpp"
 #include "penumbra/skeleton/internal/skeleton_scene.hpp"
 
@@ -24,6 +25,8 @@ struct NodeFinderOptions {
   Predicates predicates = Predicates::exact;
   /// Threads for the loops (0: one per core). The nodes are the same whatever the count.
   unsigned threads = 0;
+  /// Progress lines of the loops that take more than a second (empty: none).
+  ProgressSink progress;
 };
 
 class SkeletonNodes {

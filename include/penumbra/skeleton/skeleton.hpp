@@ -7,6 +7,7 @@
 
 #include "penumbra/scene/adjacency.hpp"
 #include "penumbra/scene/contacts.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/skeleton/arcs.hpp"
 #include "penumbra/skeleton/events.hpp"
 #include "penumbra/skeleton/internal/skeleton_scene.hpp"
@@ -27,8 +28,11 @@ struct SkeletonOptions {
   /// Inexact: the node finder's and the arcs' line traces and the point views' predicates in
   /// double, to measure what exactness buys (constructions stay exact).
   Predicates predicates = Predicates::exact;
-  /// Threads for the node finder's loops (0: one per core); the nodes do not depend on it.
+  /// Threads for the node finder's loops, the global arcs and the vertex links (0: one per core);
+  /// what they find does not depend on it.
   unsigned threads = 0;
+  /// Progress lines of the phases that take more than a second (empty: none).
+  ProgressSink progress;
 };
 
 /// A scene's skeleton. The scene must outlive it. Each accessor builds its part on its first call
