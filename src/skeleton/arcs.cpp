@@ -305,6 +305,15 @@ private:
       dirs[kept++] = dirs[k];
     }
     dirs.resize(kept);
+    // Each direction scaled to a largest coordinate of 1, so that the lines traced between them
+    // depend on the nodes' lines only, not on how each node's direction was built (which faces or
+    // edges came first): the sampled line of an interval is the same whatever the scene's labels
+    for (auto& [d, node] : dirs) {
+      Rational m = abs(d.x);
+      if (abs(d.y) > m) m = abs(d.y);
+      if (abs(d.z) > m) m = abs(d.z);
+      d = Rational(1 / m) * d;
+    }
     std::size_t n = dirs.size();
     std::size_t intervals = wedge ? (n >= 1 ? n - 1 : 0) : n;
     for (std::size_t k = 0; k < intervals; ++k) {

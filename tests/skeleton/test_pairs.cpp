@@ -4,6 +4,7 @@
 #include "penumbra/scene/contacts.hpp"
 #include "penumbra/scene/load.hpp"
 #include "penumbra/scene/point_location.hpp"
+#include "penumbra/skeleton/arcs.hpp"
 #include "penumbra/skeleton/pairs.hpp"
 #include "penumbra/view/shaft.hpp"
 #include "penumbra/view/visible_region.hpp"
@@ -14,6 +15,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <map>
+#include <tuple>
 #include <numeric>
 #include <random>
 
@@ -128,6 +131,51 @@ TEST_CASE("pair query: the pairs kept do not depend on the order of the faces", 
   }
   CHECK(scenes >= 30);
   CHECK(pairs_compared > 1000);
+}
+
+namespace {
+
+/// The global arcs counted by the polygons at their ends (named through `label`: the original
+/// polygon of a shuffled face) and by type.
+std::map<std::tuple<int, int, int>, int> arcs_by_pair(const Scene& scene, const std::vector<int>& label) {
+  Adjacency adjacency = Adjacency::build(scene);
+  SkeletonScene skeleton(scene, adjacency);
+  SkeletonNodes nodes = SkeletonNodes::find(skeleton);
+  SkeletonArcs arcs = SkeletonArcs::build(skeleton, nodes);
+  std::map<std::tuple<int, int, int>, int> out;
+  for (const Arc& a : arcs.arcs()) {
+    auto name = [&](int f) { return f < 0 ? -1 : label[static_cast<std::size_t>(f)]; };
+    int p = name(a.extremities[0]), q = name(a.extremities[1]);
+    ++out[{std::min(p, q), std::max(p, q), static_cast<int>(a.support.type)}];
+  }
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("arcs: the arcs of each polygon pair, by type, do not depend on the order of the faces",
+          "[skeleton][arcs][pairs]") {
+  // The line traced inside each interval of a pencil is built from the nodes' directions scaled to
+  // a largest coordinate of 1, so it does not depend on how a node's direction was built (which
+  // of its faces or edges came first): the same arcs join the same polygons in any file order.
+  std::mt19937 rng(5);
+  std::size_t scenes = 0;
+  for (const std::filesystem::path& file : test::corpus_obj_files()) {
+    LoadResult loaded = load_scene_file(file);
+    if (!loaded.scene || loaded.scene->polygons.size() > (test::sanitized_build ? 20u : 70u)) continue;
+    const Scene& scene = *loaded.scene;
+    std::vector<int> identity(scene.polygons.size());
+    std::iota(identity.begin(), identity.end(), 0);
+    const auto original = arcs_by_pair(scene, identity);
+    for (int trial = 0; trial < 2; ++trial) {
+      std::vector<int> order = identity;
+      std::shuffle(order.begin(), order.end(), rng);
+      INFO(file.filename().string() << ", order " << trial);
+      CHECK(arcs_by_pair(with_faces_in(scene, order), order) == original);
+    }
+    ++scenes;
+  }
+  CHECK(scenes >= 30);
 }
 
 TEST_CASE("pair query: a slab wider than floor and ceiling hides one from the other", "[skeleton][pairs]") {
