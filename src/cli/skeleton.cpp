@@ -30,6 +30,11 @@ struct SkeletonRun {
   double load = 0, nodes = 0, arcs = 0, link_seconds = 0;
 };
 
+/// Bytes per item, rounded to the nearest byte (0 when there are none).
+std::uint64_t per_item(std::size_t bytes, std::uint64_t items) {
+  return items == 0 ? 0 : (static_cast<std::uint64_t>(bytes) + items / 2) / items;
+}
+
 SkeletonOptions skeleton_options(const SkeletonCliOptions& o) {
   if (o.predicates != "exact" && o.predicates != "inexact")
     throw InputError(FileLoc{"penumbra skeleton", 0, 0}, "bad_option",
@@ -120,6 +125,8 @@ void print_json(const SkeletonCliOptions& o, Skeleton& skeleton, const SkeletonR
   j["e4_infinite_families"] = c.e4_infinite_families;
   j["bytes"] = nodes.bytes() + arcs.bytes();
   j["node_bytes"] = nodes.bytes();
+  j["bytes_per_node"] = per_item(nodes.bytes(), c.total());
+  j["bytes_per_arc"] = per_item(arcs.bytes(), arcs.counts().total());
   const std::array<double, 4>& ph = nodes.phase_seconds();
   j["seconds"] = {{"load", run.load}, {"nodes", run.nodes}, {"vv", ph[0]},       {"face", ph[1]},
                   {"vee", ph[2]},     {"e4", ph[3]},        {"arcs", run.arcs}, {"vertex_links", run.link_seconds}};
@@ -149,7 +156,9 @@ void print_text(const SkeletonCliOptions& o, Skeleton& skeleton, const SkeletonR
     if (c.by_tag[d] > 0) std::cout << ' ' << to_string(d) << ' ' << c.by_tag[d];
   std::cout << "\n  E4 families with infinitely many lines " << c.e4_infinite_families << "; nodes landing at a generator "
             << c.at_generator << '\n';
-  std::cout << "  bytes    " << skeleton.nodes().bytes() << " nodes, " << arcs.bytes() << " arcs\n  seconds  " << run.nodes
+  std::cout << "  bytes    " << skeleton.nodes().bytes() << " nodes ("
+            << per_item(skeleton.nodes().bytes(), c.total()) << " a node), " << arcs.bytes() << " arcs ("
+            << per_item(arcs.bytes(), arcs.counts().total()) << " an arc)\n  seconds  " << run.nodes
             << " nodes, " << run.arcs << " arcs, " << run.link_seconds << " vertex links (load " << run.load << ")\n";
   if (o.check)
     std::cout << "  check    " << run.violations.size() << " violations; " << run.gaps.size()

@@ -816,6 +816,12 @@ TEST_CASE("penumbra skeleton --json counts nodes; --check passes", "[skeleton][c
   CHECK(r.out.find("\"total\": 74") != std::string::npos);
   CHECK(r.out.find("\"bytes\"") != std::string::npos);
   CHECK(r.out.find("\"seconds\"") != std::string::npos);
+  // Bytes per node and per arc: the totals divided by the counts, to the nearest byte
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  const double nodes = j["nodes"]["total"], arcs = j["arcs"]["total"];
+  CHECK(std::abs(j["bytes_per_node"].get<double>() - j["node_bytes"].get<double>() / nodes) <= 0.5);
+  CHECK(std::abs(j["bytes_per_arc"].get<double>() - j["arcs"]["bytes"].get<double>() / arcs) <= 0.5);
+  CHECK(j["bytes_per_node"].get<double>() > 0);
   RunResult check = run_cli("skeleton " + shell_quote(scene) + " --check");
   CHECK(check.status == 0);
   CHECK(check.out.find("check    0 violations") != std::string::npos);
