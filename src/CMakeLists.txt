@@ -81,7 +81,7 @@ add_library(penumbra INTERFACE)
 target_link_libraries(penumbra INTERFACE penumbra_base penumbra_exact penumbra_scene penumbra_mesh penumbra_io penumbra_view penumbra_formfactor penumbra_radiosity penumbra_render
   penumbra_skeleton)
 
-add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/skeleton.cpp cli/events.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp cli/reference.cpp cli/view.cpp)
+add_executable(penumbra_cli cli/main.cpp cli/check.cpp cli/solve.cpp cli/output.cpp cli/ff.cpp cli/bench.cpp cli/bench_ff.cpp cli/bench_views.cpp cli/bench_solve.cpp cli/bench_mesh.cpp cli/bench_skeleton.cpp cli/bench_predicates.cpp cli/skeleton.cpp cli/events.cpp cli/not_built.cpp cli/export_reference.cpp cli/compare.cpp cli/reference.cpp cli/view.cpp)
 set_target_properties(penumbra_cli PROPERTIES OUTPUT_NAME penumbra RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_definitions(penumbra_cli PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 target_link_libraries(penumbra_cli PRIVATE penumbra CLI11::CLI11 nlohmann_json::nlohmann_json penumbra_warnings)

@@ -9,10 +9,10 @@
 namespace penumbra::cli {
 
 void register_bench(CLI::App& app, Outcome& outcome) {
-  auto* cmd = app.add_subcommand("bench", "Benchmarks: ff, views, solve, mesh, skeleton (built); predicates (not built yet)");
+  auto* cmd = app.add_subcommand("bench", "Benchmarks: predicates, ff, views, solve, mesh, skeleton");
   static BenchOptions options;
   auto* opts = &options;
-  cmd->add_option("NAME", opts->name, "Benchmark name: ff, views, solve, mesh or skeleton")->required();
+  cmd->add_option("NAME", opts->name, "Benchmark name: predicates, ff, views, solve, mesh or skeleton")->required();
   cmd->add_flag("--json", opts->json, "Print the results as JSON instead of a table");
   cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
   cmd->add_option("--out", opts->out, "Folder for the CSV files and plots")->capture_default_str();
@@ -40,9 +40,9 @@ void register_bench(CLI::App& app, Outcome& outcome) {
       make_output_folder("bench", opts->out);
       outcome.code = bench_skeleton(*opts);
     } else if (opts->name == "predicates") {
-      outcome.code = not_built(("bench " + opts->name).c_str(), "its module has not landed yet");
+      outcome.code = bench_predicates(*opts);
     } else {
-      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: ff, views, solve, mesh, skeleton; later predicates)\n";
+      std::cerr << "penumbra bench: unknown benchmark '" << opts->name << "' (known: predicates, ff, views, solve, mesh, skeleton)\n";
       outcome.code = bad_input;
     }
   });

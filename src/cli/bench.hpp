@@ -18,6 +18,11 @@ struct BenchOptions {
   bool quiet = false; ///< no progress on stderr
 };
 
+/// The skeleton's sign tests on a scene's own queries (orientation, Plücker side, tangency, signs
+/// in Q(√r)): ns per call exact, filtered and in double, the share the filter left to the exact
+/// test, and how often double is wrong. Returns an exit code.
+int bench_predicates(const BenchOptions& options);
+
 /// Fig. 10 of the paper on this machine: exact form factors (view + contour, and from a stored
 /// view) against jittered shadow rays, and double against MPFR. Returns an exit code.
 int bench_ff(const BenchOptions& options);

@@ -243,3 +243,31 @@ TEST_CASE("bench skeleton: replicated rooms, no violations, exact copies", "[cli
     CHECK(b.err.find("--copies") != std::string::npos);
   }
 }
+
+TEST_CASE("bench predicates: every family on both scenes, the filter never wrong", "[cli][bench][predicates]") {
+  // The bench exits 1 if a filtered sign differs from the exact one; each row's calls are the
+  // scene's own queries: orientation is every (vertex, face) pair, plucker_side every edge pair
+  RunResult r = run_cli("bench predicates --json --quiet");
+  REQUIRE(r.status == 0);
+  CHECK(r.err.empty());
+  std::istringstream lines(r.out);
+  std::map<std::string, nlohmann::json> rows;
+  for (std::string line; std::getline(lines, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    rows[j["scene"].get<std::string>() + "/" + j["family"].get<std::string>()] = j;
+  }
+  CHECK(rows.size() == 8);
+  // The Cornell box: 28 vertices and 17 faces, 41 edges
+  CHECK(rows["cornell_box/orientation"]["calls"] == 28 * 17);
+  CHECK(rows["cornell_box/plucker_side"]["calls"] == 41 * 40 / 2);
+  for (const auto& [name, j] : rows) {
+    INFO(name);
+    CHECK(j["exact_ns"].get<double>() >= 0);
+    CHECK(j["inexact_wrong"].get<long>() >= 0);
+    if (j["filtered_ns"].is_null()) continue;
+    CHECK(j["filter_undecided"].get<double>() >= 0);
+    CHECK(j["filter_undecided"].get<double>() <= 1);
+  }
+  CHECK(rows["cornell_box/tangency"]["filtered_ns"].is_null()); // no filter for tangency
+  CHECK(run_cli("bench predicates --scene /no/such/scene.obj").status == 2);
+}
