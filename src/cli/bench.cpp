@@ -1,12 +1,26 @@
-// penumbra bench NAME [--json] [--out DIR] [--points N] [--seed S] (NAME: ff, views, solve, mesh, skeleton): benchmarks that print a table,
+// penumbra bench NAME [--json] [--out DIR] [--points N] [--seed S] (NAME: predicates, ff, views, solve, mesh, skeleton): benchmarks that print a table,
 // write CSV (and an SVG plot) into DIR, and measure ratios within one run (machines are noisy).
 #include "bench.hpp"
 #include "commands.hpp"
+#include "penumbra/scene/cornell_box.hpp"
+#include "penumbra/scene/furnished_room.hpp"
+#include "penumbra/scene/load.hpp"
 
 #include <filesystem>
 #include <iostream>
 
 namespace penumbra::cli {
+
+std::vector<std::pair<std::string, Scene>> bench_scenes(const BenchOptions& o) {
+  std::vector<std::pair<std::string, Scene>> scenes;
+  if (o.scene.empty()) {
+    scenes.emplace_back("cornell_box", cornell_box());
+    scenes.emplace_back("furnished_room", furnished_room());
+  } else {
+    scenes.emplace_back(o.scene, load_scene(o.scene));
+  }
+  return scenes;
+}
 
 void register_bench(CLI::App& app, Outcome& outcome) {
   auto* cmd = app.add_subcommand("bench", "Benchmarks: predicates, ff, views, solve, mesh, skeleton");

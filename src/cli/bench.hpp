@@ -1,9 +1,13 @@
 #pragma once
 // Options shared by the benchmarks of `penumbra bench`, and one entry point per benchmark.
 
+#include "penumbra/scene/scene.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace penumbra::cli {
 
@@ -17,6 +21,9 @@ struct BenchOptions {
   bool json = false;
   bool quiet = false; ///< no progress on stderr
 };
+
+/// The scenes a bench runs on: the Cornell box and the furnished room, or the one --scene names.
+std::vector<std::pair<std::string, Scene>> bench_scenes(const BenchOptions& options);
 
 /// The skeleton's sign tests on a scene's own queries (orientation, Plücker side, tangency, signs
 /// in Q(√r)): ns per call exact, filtered and in double, the share the filter left to the exact

@@ -244,13 +244,7 @@ void print_table(const std::vector<FamilyRow>& rows) {
 } // namespace
 
 int bench_predicates(const BenchOptions& o) {
-  std::vector<std::pair<std::string, Scene>> scenes;
-  if (o.scene.empty()) {
-    scenes.emplace_back("cornell_box", cornell_box());
-    scenes.emplace_back("furnished_room", furnished_room());
-  } else {
-    scenes.emplace_back(o.scene, load_scene(o.scene));
-  }
+  const std::vector<std::pair<std::string, Scene>> scenes = bench_scenes(o);
   std::vector<FamilyRow> rows;
   for (const auto& [name, scene] : scenes) {
     if (!o.quiet && !o.json) std::cerr << "penumbra bench predicates: " << name << "\n";

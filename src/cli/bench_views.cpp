@@ -168,13 +168,7 @@ std::string fmt(double v) {
 } // namespace
 
 int bench_views(const BenchOptions& o) {
-  std::vector<std::pair<std::string, Scene>> scenes;
-  if (o.scene.empty()) {
-    scenes.emplace_back("cornell_box", cornell_box());
-    scenes.emplace_back("furnished_room", furnished_room());
-  } else {
-    scenes.emplace_back(o.scene, load_scene(o.scene));
-  }
+  const std::vector<std::pair<std::string, Scene>> scenes = bench_scenes(o);
   std::ostringstream csv;
   csv << "scene,method,median_us,p90_us,count,mean_blockers,median_us_le10\n";
   for (const auto& [name, scene] : scenes) {
