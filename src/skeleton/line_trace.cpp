@@ -152,7 +152,7 @@ FilteredFace internal::filter_face(const SkeletonScene& s, int f, const Interval
     const Interval &au = coord(a, u), &aw = coord(a, w), &bu = coord(b, u), &bw = coord(b, w);
     int o = certain_sign((bu - au) * (xw - aw) - (bw - aw) * (xu - au));
     int ya = certain_sign(aw - xw), yb = certain_sign(bw - xw);
-    if (o == 0 || o == uncertain || ya == uncertain || yb == uncertain) return {};
+    if (o == 0 || o == uncertain || ya == uncertain || yb == uncertain) return {FaceFilter::unsure, t, true};
     if (ya <= 0) {
       if (yb > 0 && o > 0) ++winding;
     } else if (yb <= 0 && o < 0) {
@@ -160,10 +160,10 @@ FilteredFace internal::filter_face(const SkeletonScene& s, int f, const Interval
     }
   }
   if (winding == 0) return {FaceFilter::miss, {}};
-  if (t.lo > span_lo.hi && t.hi < span_hi.lo) return {FaceFilter::blocks, t};
-  if (t.hi < span_lo.lo) return {FaceFilter::below, t};
-  if (t.lo > span_hi.hi) return {FaceFilter::above, t};
-  return {};
+  if (t.lo > span_lo.hi && t.hi < span_hi.lo) return {FaceFilter::blocks, t, true};
+  if (t.hi < span_lo.lo) return {FaceFilter::below, t, true};
+  if (t.lo > span_hi.hi) return {FaceFilter::above, t, true};
+  return {FaceFilter::unsure, t, true};
 }
 
 template <class N>

@@ -528,32 +528,24 @@ struct PointViewer::Trace {
   }
 
   /// The faces whose exact test can add a first contact to the line through P along `mid`: the
-  /// interval filter drops faces certainly missed or met behind P, and faces certainly met inside
-  /// beyond another face certainly met inside ahead of P (that one comes first on both sides).
+  /// interval filter drops faces certainly missed or met behind P, and faces met (certainly or
+  /// perhaps) beyond a face certainly met inside ahead of P (that one comes first on both sides).
   std::vector<int> unfiltered_faces(const Vector_3& mid, const std::vector<int>& faces) const {
     const IntervalVector_3 mid_iv = to_interval(mid);
     const Interval zero = Interval::point(0);
-    std::vector<int> kept;
-    std::vector<std::pair<int, Interval>> ahead;
+    std::vector<internal::FilteredFace> found;
     double nearest = std::numeric_limits<double>::infinity();
     for (int f : faces) {
-      internal::FilteredFace r = internal::filter_face(s, f, P_iv, mid_iv, zero, zero);
-      switch (r.kind) {
-      case internal::FaceFilter::miss:
-      case internal::FaceFilter::below:
-        break;
-      case internal::FaceFilter::above:
-        ahead.emplace_back(f, r.t);
-        nearest = std::min(nearest, r.t.hi);
-        break;
-      case internal::FaceFilter::blocks: // cannot happen with an empty span
-      case internal::FaceFilter::unsure:
-        kept.push_back(f);
-        break;
-      }
+      found.push_back(internal::filter_face(s, f, P_iv, mid_iv, zero, zero));
+      if (found.back().kind == internal::FaceFilter::above) nearest = std::min(nearest, found.back().t.hi);
     }
-    for (const auto& [f, t] : ahead)
-      if (t.lo <= nearest) kept.push_back(f);
+    std::vector<int> kept;
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      const internal::FilteredFace& r = found[k];
+      if (r.kind == internal::FaceFilter::miss || r.kind == internal::FaceFilter::below) continue;
+      if (r.has_t && (r.t.hi < 0 || r.t.lo > nearest)) continue; // behind P, or beyond the nearest
+      kept.push_back(faces[k]);
+    }
     std::sort(kept.begin(), kept.end());
     return kept;
   }

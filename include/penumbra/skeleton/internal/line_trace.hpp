@@ -89,7 +89,8 @@ enum class FaceFilter {
 
 struct FilteredFace {
   FaceFilter kind = FaceFilter::unsure;
-  Interval t;
+  Interval t;        ///< an enclosure of the crossing's parameter, when has_t
+  bool has_t = false; ///< the line certainly crosses the plane (also when unsure: inside or not is undecided)
 };
 
 /// The exact face test of trace_line evaluated in interval arithmetic for the line p + t d: the same
