@@ -4,6 +4,7 @@
 // nothing can block saves).
 #include "bench.hpp"
 #include "commands.hpp"
+#include "penumbra/progress.hpp"
 
 #include "penumbra/io/report.hpp"
 #include "penumbra/io/svg_plot.hpp"
@@ -33,6 +34,12 @@ struct Run {
   EnergyBalance energy;
 };
 
+/// Progress lines on stderr unless --quiet.
+ProgressSink bench_progress(const BenchOptions& o) {
+  if (o.quiet) return {};
+  return [](const std::string& line) { std::cerr << line << '\n'; };
+}
+
 Run run_hsa91(const Scene& scene, const BenchOptions& o, bool culling) {
   Run run;
   run.name = culling ? "hsa91, exact shaft culling" : "hsa91, rays for every pair";
@@ -40,7 +47,7 @@ Run run_hsa91(const Scene& scene, const BenchOptions& o, bool culling) {
   options.seed = o.seed;
   options.shaft_culling = culling;
   auto t0 = std::chrono::steady_clock::now();
-  Hsa91Result r = solve_hsa91(scene, options);
+  Hsa91Result r = solve_hsa91(scene, options, bench_progress(o));
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   run.iterations = r.stats.iterations;
   run.vertices = r.mesh.positions.size();
@@ -55,13 +62,13 @@ Run run_hsa91(const Scene& scene, const BenchOptions& o, bool culling) {
   return run;
 }
 
-Run run_vdhr(const Scene& scene, bool inexact) {
+Run run_vdhr(const Scene& scene, const BenchOptions& o, bool inexact) {
   Run run;
   run.name = inexact ? "vdhr, --predicates inexact" : "vdhr, exact views at vertices";
   VdhrOptions options;
   options.inexact = inexact;
   auto t0 = std::chrono::steady_clock::now();
-  VdhrResult r = solve_vdhr(scene, options);
+  VdhrResult r = solve_vdhr(scene, options, bench_progress(o));
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const VdhrStats& s = r.stats;
   run.iterations = s.iterations;
@@ -83,7 +90,7 @@ Run run_vdhr(const Scene& scene, bool inexact) {
 int bench_solve(const BenchOptions& o) {
   Scene scene = o.scene.empty() ? cornell_box() : load_scene(o.scene);
   // vdhr first: peak memory is the process's, so each run's figure is the peak up to its end
-  std::vector<Run> runs{run_vdhr(scene, false), run_vdhr(scene, true), run_hsa91(scene, o, true), run_hsa91(scene, o, false)};
+  std::vector<Run> runs{run_vdhr(scene, o, false), run_vdhr(scene, o, true), run_hsa91(scene, o, true), run_hsa91(scene, o, false)};
   std::ostringstream csv;
   csv << "run,seconds,iterations,converged,vertices,leaves,polygon_links,point_links,views,rays,pairs_unoccluded,"
          "peak_memory_bytes,emitted_w,absorbed_w,escaped_w\n";
