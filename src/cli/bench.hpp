@@ -53,4 +53,12 @@ int bench_skeleton(const BenchOptions& options);
 /// Bytes of heap in use (glibc's mallinfo2, or the sanitizer's count under ASan).
 std::size_t heap_in_use();
 
+/// Runs build() and returns how much the heap grew meanwhile (negative if it shrank).
+template <class Build>
+long heap_growth(Build&& build) {
+  const std::size_t before = heap_in_use();
+  build();
+  return static_cast<long>(heap_in_use()) - static_cast<long>(before);
+}
+
 } // namespace penumbra::cli

@@ -92,16 +92,14 @@ std::vector<int> parse_copies(const std::string& text) {
 /// violations; the links are kept for the comparison with the inexact ones.
 std::vector<PointView> measure_exact(Row& r, Skeleton& skeleton) {
   const SkeletonScene& sk = skeleton.skeleton_scene();
-  std::size_t heap0 = heap_in_use();
+  r.node_bytes = heap_growth([&] { skeleton.nodes(); });
   const SkeletonNodes& nodes = skeleton.nodes();
-  r.node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap0);
   r.node_seconds = skeleton.node_seconds();
   r.node_phase = nodes.phase_seconds();
   r.nodes = nodes.counts().total();
 
-  std::size_t heap_a = heap_in_use();
+  r.arc_bytes = heap_growth([&] { skeleton.arcs(); });
   const SkeletonArcs& global = skeleton.arcs();
-  r.arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap_a);
   r.arc_seconds = skeleton.arc_seconds();
   r.global_arcs = global.counts().total();
   r.arc_types = global.counts().by_type;
@@ -109,20 +107,17 @@ std::vector<PointView> measure_exact(Row& r, Skeleton& skeleton) {
   r.violations += check_arcs(sk, nodes, global, &gaps).size();
   r.gaps = gaps.size();
 
-  std::size_t heap1 = heap_in_use();
-  auto t2 = Clock::now();
   PointViewer& viewer = skeleton.point_viewer();
   std::vector<PointView> views(sk.vertices().size());
-  {
+  const auto t2 = Clock::now();
+  r.link_bytes = heap_growth([&] {
     PhaseProgress meter(&skeleton.options().progress, "vertex links", views.size(), "vertices");
     parallel_for(views.size(), resolve_threads(skeleton.options().threads), [&](std::size_t v, unsigned) {
       views[v] = viewer.view(sk.point(static_cast<int>(v)));
       meter.advance();
     });
-  }
-  auto t3 = Clock::now();
-  r.link_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(heap1);
-  r.link_seconds = std::chrono::duration<double>(t3 - t2).count();
+  });
+  r.link_seconds = std::chrono::duration<double>(Clock::now() - t2).count();
   for (const PointView& v : views) {
     r.arcs += v.arcs.size();
     r.links += v.arcs_of.size();
@@ -139,12 +134,10 @@ void measure_inexact_skeleton(Row& r, const Scene& scene, const SkeletonNodes& e
   SkeletonOptions options = exact_options;
   options.predicates = Predicates::inexact;
   Skeleton inexact(scene, options);
-  std::size_t h0 = heap_in_use();
+  r.inexact_node_bytes = heap_growth([&] { inexact.nodes(); });
+  r.inexact_arc_bytes = heap_growth([&] { inexact.arcs(); });
   const SkeletonNodes& inodes = inexact.nodes();
-  r.inexact_node_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h0);
-  std::size_t h1 = heap_in_use();
   const SkeletonArcs& iarcs = inexact.arcs();
-  r.inexact_arc_bytes = static_cast<long>(heap_in_use()) - static_cast<long>(h1);
   r.inexact_node_seconds = inexact.node_seconds();
   r.inexact_arc_seconds = inexact.arc_seconds();
   r.inexact_nodes = inodes.counts().total();
