@@ -75,7 +75,7 @@ int bench_ff(const BenchOptions& o) {
     std::cerr << "penumbra bench ff: no sampled point sees the light\n";
     return bad_input;
   }
-  if (!o.json) std::cerr << "bench ff: " << receivers.size() << " receivers (" << rejected << " sampled points saw no light)\n";
+  if (!o.json && !o.quiet) std::cerr << "bench ff: " << receivers.size() << " receivers (" << rejected << " sampled points saw no light)\n";
 
   // Exact: the view plus the formula, and the formula alone from the stored view, in double and MPFR
   MethodRow exact_row{"exact (view + contour)", 0, {}, {}};

@@ -13,6 +13,7 @@
 
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/io/svg_plot.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/scene/cornell_box.hpp"
 #include "penumbra/scene/furnished_room.hpp"
 
@@ -94,9 +95,11 @@ std::vector<Query> bench_queries(const Scene& s, const FormFactorQueries& q, con
 }
 
 /// The view methods and the stored form factor, per query.
-std::vector<Row> time_views(const FormFactorQueries& q, const std::vector<Query>& queries, std::size_t skeleton_limit) {
+std::vector<Row> time_views(const FormFactorQueries& q, const std::vector<Query>& queries, std::size_t skeleton_limit,
+                            const ProgressSink& progress) {
   Row update("update"), exact("exact"), skeleton("skeleton"), stored("ff_stored");
-  for (std::size_t i = 0; i < queries.size(); ++i) {
+  PhaseProgress meter(&progress, "bench views: views", queries.size(), "queries");
+  for (std::size_t i = 0; i < queries.size(); ++i, meter.advance()) {
     const Query& qu = queries[i];
     const Point_3& p = qu.at.at.p;
     q.updated_regions(qu.source, p, qu.at.polygon); // the link's blocker lists, built once
@@ -135,7 +138,7 @@ std::vector<Row> time_views(const FormFactorQueries& q, const std::vector<Query>
 
 /// Shadow rays at increasing counts against the exact values; the first count with mean error <= 1e-3.
 std::vector<Row> time_rays(const FormFactorQueries& q, const std::vector<Query>& queries, std::uint64_t seed,
-                           int* rays_for_target, double* time_for_target) {
+                           int* rays_for_target, double* time_for_target, const ProgressSink& progress) {
   std::vector<double> reference;
   for (const Query& qu : queries) reference.push_back(q.evaluate(qu.source, qu.at.at, {FormFactorMethod::Kind::exact, 0}).value.value);
   std::vector<Row> rows;
@@ -143,7 +146,8 @@ std::vector<Row> time_rays(const FormFactorQueries& q, const std::vector<Query>&
   for (int n : {64, 256, 1024, 4096, 16384, 65536}) {
     Row row("rays" + std::to_string(n));
     std::size_t count = n >= 16384 ? std::min<std::size_t>(queries.size(), 200) : queries.size();
-    for (std::size_t i = 0; i < count; ++i) {
+    PhaseProgress meter(&progress, "bench views: " + std::to_string(n) + " rays", count, "queries");
+    for (std::size_t i = 0; i < count; ++i, meter.advance()) {
       if (reference[i] <= 0) continue; // unlit: no relative error
       PointFormFactor f = q.evaluate(queries[i].source, queries[i].at.at, {FormFactorMethod::Kind::rays, n}, {}, seed * 7919 + i);
       row.seconds.push_back(f.seconds);
@@ -179,11 +183,13 @@ int bench_views(const BenchOptions& o) {
       std::cerr << "penumbra bench views: " << name << " has no receiver in front of a source\n";
       return bad_input;
     }
-    if (!o.json) std::cerr << "bench views: " << name << ", " << sources.size() << " sources, " << queries.size() << " queries\n";
-    std::vector<Row> rows = time_views(q, queries, std::min<std::size_t>(queries.size(), 400));
+    if (!o.json && !o.quiet) std::cerr << "bench views: " << name << ", " << sources.size() << " sources, " << queries.size() << " queries\n";
+    ProgressSink progress;
+    if (!o.json && !o.quiet) progress = [](const std::string& line) { std::cerr << line << '\n'; };
+    std::vector<Row> rows = time_views(q, queries, std::min<std::size_t>(queries.size(), 400), progress);
     int rays_for_target = 0;
     double time_for_target = 0;
-    std::vector<Row> rays = time_rays(q, queries, o.seed, &rays_for_target, &time_for_target);
+    std::vector<Row> rays = time_rays(q, queries, o.seed, &rays_for_target, &time_for_target, progress);
     rows.push_back(rays.front());
     rows.back().method = "rays64";
     double t_update = median(rows[0].seconds), t_stored = median(rows[3].seconds);
