@@ -62,6 +62,8 @@ public:
       : m_scene(scene), m_o(o), m_progress(progress), m_shafts(scene), m_rays(scene) {}
 
   Hsa91Result run();
+  void classify_pairs();
+  void initial_links();
 
 private:
   // --- Elements -----------------------------------------------------------------------------
@@ -453,6 +455,41 @@ void Solver::energy(Hsa91Result& out) const {
   out.energy.escaped_w = mean(out.escaped_rgb);
 }
 
+/// Which polygon pairs exchange light, and which of those can be blocked (exact shaft test).
+void Solver::classify_pairs() {
+  std::size_t np = m_scene.polygons.size();
+  PhaseProgress shafts(&m_progress, "hsa91 shafts", np, "polygons");
+  for (std::size_t a = 0; a < np; ++a, shafts.advance())
+    for (std::size_t b = 0; b < np; ++b) {
+      if (a == b) continue;
+      if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
+        if (a < b) ++m_stats.pairs_facing_away;
+        continue;
+      }
+      bool occludable;
+      long reverse = pair_key(static_cast<int>(b), static_cast<int>(a));
+      if (m_pair_occludable.count(reverse)) occludable = m_pair_occludable[reverse];
+      else {
+        occludable = !m_o.shaft_culling || m_shafts.may_be_occluded(static_cast<int>(a), static_cast<int>(b));
+        ++m_stats.pairs_facing;
+        ++(occludable ? m_stats.pairs_maybe_occluded : m_stats.pairs_unoccluded);
+      }
+      m_pair_occludable[pair_key(static_cast<int>(a), static_cast<int>(b))] = occludable;
+    }
+}
+
+/// Initial links: every root of every receiver to every root of every source it faces.
+void Solver::initial_links() {
+  const std::size_t np = m_scene.polygons.size();
+  PhaseProgress initial(&m_progress, "hsa91 initial links", m_pair_occludable.size(), "polygon pairs");
+  for (const auto& [key, occludable] : m_pair_occludable) {
+    int a = static_cast<int>(key / static_cast<long>(np)), b = static_cast<int>(key % static_cast<long>(np));
+    for (int r : m_roots[static_cast<std::size_t>(a)])
+      for (int s : m_roots[static_cast<std::size_t>(b)]) refine(r, s);
+    initial.advance();
+  }
+}
+
 Hsa91Result Solver::run() {
   Hsa91Result out;
   auto t0 = Clock::now();
@@ -473,42 +510,13 @@ Hsa91Result Solver::run() {
     m_unit_normals.push_back({n[0] / len, n[1] / len, n[2] / len});
   }
 
-  // Which polygon pairs exchange light, and which of those can be blocked (exact shaft test)
-  std::size_t np = m_scene.polygons.size();
-  {
-    PhaseProgress shafts(&m_progress, "hsa91 shafts", np, "polygons");
-    for (std::size_t a = 0; a < np; ++a, shafts.advance())
-      for (std::size_t b = 0; b < np; ++b) {
-        if (a == b) continue;
-        if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
-          if (a < b) ++m_stats.pairs_facing_away;
-          continue;
-        }
-        bool occludable;
-        long reverse = pair_key(static_cast<int>(b), static_cast<int>(a));
-        if (m_pair_occludable.count(reverse)) occludable = m_pair_occludable[reverse];
-        else {
-          occludable = !m_o.shaft_culling || m_shafts.may_be_occluded(static_cast<int>(a), static_cast<int>(b));
-          ++m_stats.pairs_facing;
-          ++(occludable ? m_stats.pairs_maybe_occluded : m_stats.pairs_unoccluded);
-        }
-        m_pair_occludable[pair_key(static_cast<int>(a), static_cast<int>(b))] = occludable;
-      }
-  }
+  classify_pairs();
   lap("shafts");
 
   // Initial links: every root of every receiver to every root of every source it faces
   bool any_reflector = false;
   for (const Element& e : m_elements) any_reflector = any_reflector || mean(e.rho) > 0;
-  {
-    PhaseProgress initial(&m_progress, "hsa91 initial links", m_pair_occludable.size(), "polygon pairs");
-    for (const auto& [key, occludable] : m_pair_occludable) {
-      int a = static_cast<int>(key / static_cast<long>(np)), b = static_cast<int>(key % static_cast<long>(np));
-      for (int r : m_roots[static_cast<std::size_t>(a)])
-        for (int s : m_roots[static_cast<std::size_t>(b)]) refine(r, s);
-      initial.advance();
-    }
-  }
+  initial_links();
   lap("initial_links");
 
   // Iterate: gather, push-pull, re-refine with the new radiosity, until nothing changes

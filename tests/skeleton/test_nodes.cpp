@@ -230,6 +230,20 @@ const MtlResolver& degenerate_mtl() {
   return r;
 }
 
+/// The same arcs (supports, end nodes, traced lines, extremities, tags) in the same order.
+void require_same_arcs(const SkeletonArcs& a, const SkeletonArcs& b) {
+  REQUIRE(a.arcs().size() == b.arcs().size());
+  for (std::size_t i = 0; i < a.arcs().size(); ++i) {
+    const Arc &x = a.arcs()[i], &y = b.arcs()[i];
+    CHECK(x.support == y.support);
+    CHECK(x.nodes == y.nodes);
+    CHECK(x.point == y.point);
+    CHECK(x.direction == y.direction);
+    CHECK(x.extremities == y.extremities);
+    CHECK(x.tags == y.tags);
+  }
+}
+
 /// The same nodes (types, generators, extremities) in the same order.
 void require_same_nodes(const SkeletonNodes& a, const SkeletonNodes& b) {
   REQUIRE(a.nodes().size() == b.nodes().size());
@@ -966,16 +980,7 @@ TEST_CASE("the node finder's and the arcs' threads: the same nodes and arcs, in 
       CHECK(many.counts().lines_traced == arcs.counts().lines_traced);
       CHECK(many.counts().supports == arcs.counts().supports);
       CHECK(many.counts().coincident_nodes == arcs.counts().coincident_nodes);
-      REQUIRE(many.arcs().size() == arcs.arcs().size());
-      for (std::size_t i = 0; i < arcs.arcs().size(); ++i) {
-        const Arc &a = arcs.arcs()[i], &b = many.arcs()[i];
-        CHECK(a.support == b.support);
-        CHECK(a.nodes == b.nodes);
-        CHECK(a.point == b.point);
-        CHECK(a.direction == b.direction);
-        CHECK(a.extremities == b.extremities);
-        CHECK(a.tags == b.tags);
-      }
+      require_same_arcs(arcs, many);
     }
   }
 }
