@@ -65,7 +65,7 @@ penumbra_module(formfactor
   DEPS penumbra_exact penumbra_scene penumbra_view penumbra_skeleton Boost::headers ${MPFR_LIBRARY} embree)
 
 penumbra_module(radiosity
-  SOURCES radiosity/tone_map.cpp radiosity/hsa91.cpp radiosity/vdhr.cpp
+  SOURCES radiosity/tone_map.cpp radiosity/hsa91.cpp radiosity/vdhr.cpp radiosity/event_oracle.cpp
   DEPS penumbra_exact penumbra_scene penumbra_view penumbra_formfactor penumbra_io penumbra_mesh)
 
 penumbra_module(render

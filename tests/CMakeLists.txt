@@ -36,6 +36,7 @@ add_executable(penumbra_tests
   cli/test_solve_glb.cpp
   cli/test_view.cpp
   cli/test_reference.cpp
+  radiosity/test_discontinuities.cpp
   radiosity/test_hsa91.cpp
   radiosity/test_vdhr.cpp
   regression/test_degenerate_scenes.cpp

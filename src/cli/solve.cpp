@@ -27,7 +27,7 @@ struct SolveOptions {
   double eps = 0.02, min_area = 1e-4, tolerance = 1e-3;
   int max_iterations = 30, threads = 2, rays = 16;
   std::uint64_t seed = 1;
-  bool quiet = false, two_sided = false, no_maxima = false;
+  bool quiet = false, two_sided = false, no_maxima = false, no_discontinuities = false;
 };
 
 [[noreturn]] void bad_option(const std::string& option, const std::string& message) {
@@ -47,6 +47,8 @@ void check_hsa91(const SolveOptions& o) {
   if (o.precision != "double") bad_option("--precision", "hsa91 evaluates in double only");
   if (o.predicates != "exact") bad_option("--predicates", "inexact predicates apply to the skeleton and vdhr, not to hsa91");
   if (o.no_maxima) bad_option("--no-maxima", "light maxima are vdhr's (paper sec. 6.2.1); hsa91 inserts none");
+  if (o.no_discontinuities)
+    bad_option("--no-discontinuities", "discontinuities are vdhr's (paper sec. 6.2); hsa91 subdivides regularly");
   if (o.ff != "exact") bad_option("--ff", "hsa91 uses the contour formula with ray-cast visibility; only 'exact' is accepted");
   if (o.rays < 1 || o.rays > 1000000) bad_option("--rays", "must lie in 1..1000000");
 }
@@ -117,6 +119,7 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   vo.ff_rays = ff_rays(o.ff).value_or(0);
   vo.inexact = o.predicates == "inexact";
   vo.maxima = !o.no_maxima;
+  vo.discontinuities = !o.no_discontinuities;
   vo.mpfr_bits = parse_precision(o.precision).value_or(Precision{}).mpfr_bits;
   vo.seed = o.seed;
   VdhrResult result = solve_vdhr(scene, vo, progress);
@@ -141,6 +144,11 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("pairs.black_receiver", s.pairs_black_receiver);
   report.add_count("pairs.hidden", s.pairs_hidden);
   report.add_count("maxima", s.maxima);
+  report.add_count("events.pairs", s.event_pairs);
+  report.add_count("events.pairs_failed", s.event_pairs_failed);
+  report.add_count("discontinuities.segments", s.discontinuity_segments);
+  report.add_count("discontinuities.coincident", s.coincident_discontinuity_segments);
+  report.add_count("discontinuities.skipped", s.discontinuity_segments_skipped);
   report.add_count("skeleton.nodes", s.skeleton_nodes);
   report.add_count("contact_segments", s.contact_segments);
   if (vo.mpfr_bits > 0) {
@@ -184,6 +192,7 @@ int run_solve(const SolveOptions& o, bool rays_given) {
   }
   if (o.precision != "double") report.options.push_back({"precision", o.precision});
   if (o.no_maxima) report.options.push_back({"maxima", "false"});
+  if (o.no_discontinuities) report.options.push_back({"discontinuities", "false"});
   if (o.predicates != "exact") report.options.push_back({"predicates", o.predicates});
   if (o.two_sided) report.options.push_back({"two_sided", "true"});
   auto t0 = std::chrono::steady_clock::now();
@@ -233,6 +242,8 @@ void register_solve(CLI::App& app, Outcome& outcome) {
   cmd->add_option("--threads", opts->threads, "Worker threads")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the visibility rays (hsa91, vdhr --ff rays:N)")->capture_default_str();
   cmd->add_flag("--quiet", opts->quiet, "No progress on stderr");
+  cmd->add_flag("--no-discontinuities", opts->no_discontinuities,
+                "vdhr: keep every subdivision regular, never cut along the visibility events (to show what they buy)");
   cmd->add_flag("--no-maxima", opts->no_maxima,
                 "vdhr: do not insert the light maxima before the first refinement (to show what they buy)");
   cmd->add_flag("--two-sided", opts->two_sided, two_sided_help);

@@ -1,5 +1,7 @@
 #include "penumbra/radiosity/vdhr.hpp"
 
+#include "penumbra/radiosity/internal/event_oracle.hpp"
+
 #include "penumbra/parallel.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/formfactor/contour_mpfr.hpp"
@@ -144,6 +146,8 @@ struct LinkMeasures {
   std::optional<double> interpolation; ///< the radiometric oracle's form factor error, once asked
   bool near = false, can_split_r = false;
   std::vector<int> source_vertices; ///< the source element's corners as vertex records (-1: none)
+  std::vector<Vec3> source;         ///< the source element's points
+  double area_s = 0, receiver_diameter = 0;
 };
 
 /// A polygon-polygon link (paper sec. 4.2.3): the receiver node gathers from the source node.
@@ -172,6 +176,7 @@ struct Vertex {
   /// source, so that the limits add up as the values inside do.
   Vector_3 u;
   bool boundary = false;
+  bool on_other = false; ///< in the closed region of another polygon too (a contact): a one-sided limit
   Rgb b{}, b_previous{}, h{};
   std::map<std::pair<int, NodeId>, ViewValue> cache; ///< every view computed here, by (source, node)
   std::vector<PointLink> gathered;                ///< the current tiling's elements and form factors
@@ -237,9 +242,9 @@ private:
     options.predicates = m_o.inexact ? Predicates::inexact : Predicates::exact;
     options.threads = static_cast<unsigned>(m_o.threads);
     options.progress = m_progress;
-    Skeleton skeleton(m_scene, options, m_contacts);
-    m_stats.skeleton_nodes = skeleton.nodes().nodes().size();
-    m_pairs = skeleton.visible_pairs();
+    m_skeleton = std::make_unique<Skeleton>(m_scene, options, m_contacts);
+    m_stats.skeleton_nodes = m_skeleton->nodes().nodes().size();
+    m_pairs = m_skeleton->visible_pairs();
   }
 
   /// Where two polygons touch, the radiosity of each may jump (paper sec. 7.1: a box on a floor
@@ -250,7 +255,9 @@ private:
     auto insert = [&](PolygonMesh& m, int other, const Point_3& a, const Point_3& b) {
       Point_2 a2 = project(a, m.axis, m.flip), b2 = project(b, m.axis, m.flip);
       if (a2 == b2) return;
-      Provenance why{ProvenanceKind::event, {static_cast<std::uint32_t>(m_scene.polygons[static_cast<std::size_t>(other)].number)}};
+      Provenance why{ProvenanceKind::event,
+                     {internal::encode_generator(internal::GeneratorCode::polygon,
+                                                 static_cast<std::uint32_t>(m_scene.polygons[static_cast<std::size_t>(other)].number))}};
       try {
         m.h.insert_segment(a2, b2, why);
         ++m_stats.contact_segments;
@@ -336,6 +343,7 @@ private:
     for (int other : polygons_containing(m_scene, x.p)) {
       if (other == m.index) continue;
       x.boundary = true;
+      x.on_other = true;
       const Polygon& o = m_scene.polygons[static_cast<std::size_t>(other)];
       if (!cross(o.normal, m.normal).is_zero()) standing.push_back(&o);
     }
@@ -854,6 +862,9 @@ private:
     m.f_centre = g.f_centre;
     m.near = g.near;
     m.can_split_r = g.area_r / 4 >= m_min_area && rec.h.level(l.r) < 16;
+    m.source = g.source;
+    m.area_s = g.area_s;
+    m.receiver_diameter = internal::diameter(g.corner);
     for (const Point_3& p : element(src, l.s).points) {
       std::optional<VertexId> v = src.h.find_vertex(project(p, src.axis, src.flip));
       m.source_vertices.push_back(v ? src.vertex[*v] : -1);
@@ -862,12 +873,86 @@ private:
     return *l.measures;
   }
 
+  /// An event a receiver node may be cut along, with its estimated ΔB (display units).
+  struct RankedEvent {
+    double delta_b = 0;
+    const internal::OracleEvent* event = nullptr;
+  };
+
+  /// The events of the link's polygon pair, or nullptr where the event finder failed on them
+  /// (counted; the link then falls back to refining wherever something may block).
+  const std::vector<internal::OracleEvent>* pair_events(const Link& l) {
+    if (!m_events) {
+      std::vector<std::pair<int, bool>> frames;
+      for (const PolygonMesh& m : m_meshes) frames.emplace_back(m.axis, m.flip);
+      m_events = std::make_unique<internal::EventOracle>(m_scene, *m_skeleton, m_viewer, std::move(frames));
+    }
+    if (m_event_failures.count({l.source, l.receiver})) return nullptr;
+    auto t0 = Clock::now();
+    try {
+      const std::vector<internal::OracleEvent>& e = m_events->events(l.source, l.receiver);
+      m_seconds_events += std::chrono::duration<double>(Clock::now() - t0).count();
+      return &e;
+    } catch (const std::exception&) {
+      m_event_failures.insert({l.source, l.receiver});
+      ++m_stats.event_pairs_failed;
+      return nullptr;
+    }
+  }
+
+  /// The visibility oracle (paper sec. 6.3, Fig. 23): the events between the link's polygons
+  /// that a blocker of its complete list generates, that cross the receiver node's interior, and
+  /// whose shadow ΔB = B_unoc · shadow_factor is visible; pruned as early as each estimate allows
+  /// (the unoccluded estimate, then ΔB, then the exact crossing test). nullopt: no events known.
+  std::optional<std::vector<RankedEvent>> visible_events(const Link& l, double unoccluded) {
+    const std::vector<internal::OracleEvent>* events = pair_events(l);
+    if (!events) return std::nullopt;
+    std::vector<RankedEvent> out;
+    if (unoccluded <= m_o.eps) return out;
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
+    const LinkMeasures& g = *l.measures;
+    const std::array<Point_2, 3> tri = rec.corners_2d(l.r);
+    for (const internal::OracleEvent& e : *events) {
+      bool listed = std::any_of(e.blocker_polygons.begin(), e.blocker_polygons.end(), [&](int b) {
+        return std::binary_search(l.blockers.begin(), l.blockers.end(), b);
+      });
+      if (!listed) continue; // the list is complete: this blocker meets no segment between the elements
+      double delta_b = unoccluded * internal::shadow_factor(e, g.source, g.area_s, g.receiver_diameter);
+      if (delta_b <= m_o.eps) continue;
+      if (!internal::meets_interior(e, tri)) continue;
+      out.push_back({delta_b, &e});
+    }
+    return out;
+  }
+
+  /// Where an object stands on the receiver, its foot is a discontinuity of the radiosity itself
+  /// (lit beside the object, dark under it), and a vertex on it carries the outside's one-sided
+  /// limit: a node with such a corner interpolates that value over whatever lies on the other
+  /// side, which no event crossing its interior reveals. The spread of the form factors its
+  /// corners gathered from the link's source, if a corner is such a vertex (else 0).
+  double contact_spread(const Link& l) const {
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
+    const auto& c = rec.h.corners(l.r);
+    bool contact = false;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (VertexId id : c) {
+      const Vertex& v = m_vertices[static_cast<std::size_t>(rec.vertex[id])];
+      contact = contact || v.on_other;
+      double f = 0;
+      for (const PointLink& p : v.gathered)
+        if (p.source == l.source) f += p.ff;
+      lo = std::min(lo, f);
+      hi = std::max(hi, f);
+    }
+    return contact ? hi - lo : 0;
+  }
+
   /// The perceptual oracle for one link (paper sec. 6.3): the disk-disk estimate prunes; the
   /// radiometric oracle compares the unoccluded form factor at the centre and edge midpoints with
-  /// its linear interpolation; the minimal visibility oracle refines a link that something may
-  /// block if its unoccluded transfer is visible; a subdivided source whose radiosity varies
-  /// visibly is refined.
-  Split oracle(Link& l) const {
+  /// its linear interpolation; the visibility oracle refines a link crossed by an event whose
+  /// shadow would be visible (`events` gets them, for the discontinuities); a subdivided source
+  /// whose radiosity varies visibly is refined.
+  Split oracle(Link& l, std::vector<RankedEvent>& events) {
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
     if (saturated(rec)) return Split::none;
@@ -875,26 +960,79 @@ private:
     LinkMeasures& g = measures(l);
     if (!g.near && visible(rec.rho, bs, g.disk) < m_o.eps) return Split::none;
     if (g.can_split_r) {
+      // The events first, whatever else asks for the split: a node cut for any reason is cut
+      // along the visible events that cross it
+      if (!l.blockers.empty()) {
+        const double unoccluded = visible(rec.rho, bs, std::max(g.f_centre, g.disk));
+        std::optional<std::vector<RankedEvent>> seen = visible_events(l, unoccluded);
+        if (!seen && unoccluded > m_o.eps) return Split::receiver; // no events: wherever something may block
+        if (seen && !seen->empty()) {
+          events = std::move(*seen);
+          return Split::receiver;
+        }
+        if (visible(rec.rho, bs, contact_spread(l)) > m_o.eps) return Split::receiver;
+      }
       if (!g.interpolation) g.interpolation = interpolation_error(rec, src, geometry(l));
       if (visible(rec.rho, bs, *g.interpolation) > m_o.eps) return Split::receiver;
-      // Minimal visibility oracle: something may block, and what it could hide is visible
-      if (!l.blockers.empty() && visible(rec.rho, bs, std::max(g.f_centre, g.disk)) > m_o.eps) return Split::receiver;
     }
     if (visible(rec.rho, source_spread(src, l.s, g.source_vertices), std::max(g.disk, g.f_centre)) > m_o.eps)
       return Split::source;
     return Split::none;
   }
 
+  /// At most this many discontinuities cut one receiver node per iteration, the highest ΔB first
+  /// (the paper's ranking, sec. 6.3): more would make slivers of triangles the next iterations
+  /// can still cut where they matter.
+  static constexpr std::size_t kInsertionsPerNode = 3;
+
+  /// Cut receiver node n of mesh m along the pieces of its highest-ranked events inside it (all
+  /// its sources together; each event once), exactly. False if no piece went in (the caller
+  /// splits n regularly instead).
+  bool insert_discontinuities(PolygonMesh& m, NodeId n, std::vector<RankedEvent> ranked) {
+    std::sort(ranked.begin(), ranked.end(), [](const RankedEvent& a, const RankedEvent& b) {
+      return a.delta_b != b.delta_b ? a.delta_b > b.delta_b : a.event < b.event;
+    });
+    const std::array<Point_2, 3> tri = m.corners_2d(n);
+    std::set<const internal::OracleEvent*> done;
+    bool any = false;
+    for (const RankedEvent& r : ranked) {
+      if (done.size() == kInsertionsPerNode || !m.h.is_alive(n)) break;
+      if (!done.insert(r.event).second) continue;
+      for (const std::array<Point_2, 2>& piece : internal::pieces_inside(*r.event, tri)) {
+        if (!m.h.is_alive(n)) break;
+        try {
+          m.h.insert_segment(piece[0], piece[1], r.event->provenance, n);
+          ++m_stats.discontinuity_segments;
+          m_stats.coincident_discontinuity_segments += r.event->coincident;
+          any = true;
+        } catch (const std::invalid_argument&) {
+          ++m_stats.discontinuity_segments_skipped; // not inside the node after all: counted, never hidden
+        }
+      }
+    }
+    return any;
+  }
+
   /// One round of refineLinks (Fig. 14, 22): decide every link, subdivide the receivers asked
-  /// for (a regular split at the edge midpoints, sec. 6.2), move the links to the children, and
-  /// re-home the links whose nodes a retriangulation replaced. Returns the links refined.
-  std::uint64_t refine() {
+  /// for, move the links to the children, and re-home the links whose nodes a retriangulation
+  /// replaced. Subdivision is regular (at the edge midpoints) in the first two iterations; from
+  /// the third, a node crossed by visible events is cut along them (sec. 6.2), unless
+  /// discontinuities are off. Returns the links refined.
+  std::uint64_t refine(int iteration) {
     std::vector<std::pair<int, Split>> decisions;
+    std::map<std::pair<int, NodeId>, std::vector<RankedEvent>> cuts; // (receiver, node) -> events
     for (std::size_t l = 0; l < m_links.size(); ++l) {
       if (!m_links[l].alive) continue;
-      Split s = oracle(m_links[l]);
-      if (s != Split::none) decisions.emplace_back(static_cast<int>(l), s);
+      std::vector<RankedEvent> events;
+      Split s = oracle(m_links[l], events);
+      if (s == Split::none) continue;
+      decisions.emplace_back(static_cast<int>(l), s);
+      if (!events.empty()) {
+        auto& c = cuts[{m_links[l].receiver, m_links[l].r}];
+        c.insert(c.end(), events.begin(), events.end());
+      }
     }
+    const bool discontinuities = m_o.discontinuities && iteration >= 3;
     // Subdivide the receiver nodes, polygon by polygon
     std::map<int, std::set<NodeId>> subdivide;
     for (const auto& [l, s] : decisions)
@@ -903,6 +1041,8 @@ private:
       PolygonMesh& m = m_meshes[static_cast<std::size_t>(mi)];
       for (NodeId n : nodes) {
         if (!m.h.is_alive(n) || !m.h.is_leaf(n)) continue;
+        auto cut = cuts.find({mi, n});
+        if (discontinuities && cut != cuts.end() && insert_discontinuities(m, n, cut->second)) continue;
         std::array<Point_2, 3> c = m.corners_2d(n);
         for (std::size_t k = 0; k < 3; ++k) {
           if (!m.h.is_alive(n)) break;
@@ -1124,6 +1264,8 @@ private:
   ExactViewer m_viewer;
   ShaftCuller m_shafts;
   std::vector<Contact> m_contacts;
+  std::unique_ptr<Skeleton> m_skeleton;
+  std::unique_ptr<internal::EventOracle> m_events; ///< built on the oracle's first look at an occluded link
   VisiblePairs m_pairs;
   std::unique_ptr<RayCaster> m_rays;       ///< --ff rays:N only
   std::unique_ptr<DoubleViewer> m_double; ///< --predicates inexact only
@@ -1132,7 +1274,8 @@ private:
   std::vector<Link> m_links;
   std::optional<ToneMap> m_tone;
   double m_total_area = 0, m_min_area = 0;
-  double m_seconds_lists = 0, m_seconds_views = 0; ///< inside the phases: blocker lists, views
+  double m_seconds_lists = 0, m_seconds_views = 0, m_seconds_events = 0; ///< inside the phases
+  std::set<std::pair<int, int>> m_event_failures; ///< (source, receiver) pairs the event finder failed on
   bool m_reflects = false;
   VdhrStats m_stats;
 };
@@ -1239,6 +1382,14 @@ void Solver::count(VdhrResult& out) const {
     r.sources = v.gathered.size();
     out.vertices.push_back(std::move(r));
   }
+  for (const PolygonMesh& m : m_meshes) {
+    for (NodeId leaf : m.h.leaves()) {
+      const auto& c = m.h.corners(leaf);
+      out.leaves.push_back({m.index, {static_cast<std::size_t>(m.vertex[c[0]]), static_cast<std::size_t>(m.vertex[c[1]]),
+                                      static_cast<std::size_t>(m.vertex[c[2]])}});
+    }
+    for (const MeshConstraint& k : m.h.constraints()) out.constraints.push_back({m.index, m.lift(k.a), m.lift(k.b), k.provenance});
+  }
 }
 
 VdhrResult Solver::run() {
@@ -1276,7 +1427,7 @@ VdhrResult Solver::run() {
   m_stats.stop_reason = m_reflects ? "the iteration limit was reached" : "no surface reflects light: nothing to refine";
   for (int it = 1; m_reflects && it <= m_o.max_iterations; ++it) {
     m_tone = oracle_tone_map();
-    std::uint64_t refined = refine();
+    std::uint64_t refined = refine(it);
     change = gather();
     m_stats.iterations = it;
     m_stats.last_change = change;
@@ -1296,6 +1447,8 @@ VdhrResult Solver::run() {
   m_stats.last_change = change;
   m_stats.timings.emplace_back("of_which.blocker_lists", m_seconds_lists);
   m_stats.timings.emplace_back("of_which.views", m_seconds_views);
+  m_stats.timings.emplace_back("of_which.events", m_seconds_events);
+  m_stats.event_pairs = m_events ? m_events->pairs() : 0;
   out.mesh = solution_mesh();
   energy(out);
   effects(out);

@@ -5,10 +5,14 @@
 #include "penumbra/formfactor/contour.hpp"
 #include "penumbra/formfactor/point_query.hpp"
 #include "penumbra/radiosity/vdhr.hpp"
+#include "penumbra/radiosity/internal/event_oracle.hpp"
 #include "penumbra/scene/cornell_box.hpp"
 #include "penumbra/scene/furnished_room.hpp"
 #include "penumbra/scene/obj_loader.hpp"
 #include "penumbra/scene/point_location.hpp"
+#include "penumbra/skeleton/internal/skeleton_scene.hpp"
+#include "penumbra/exact/predicates.hpp"
+#include "penumbra/scene/adjacency.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -27,6 +31,32 @@ using namespace penumbra;
 namespace {
 
 /// Coarse settings that converge in seconds (the sanitizer build: fewer iterations).
+/// A contact's provenance: one generator, a polygon.
+bool is_contact(const Provenance& p) {
+  return p.generators.size() == 1 && internal::generator_kind(p.generators[0]) == internal::GeneratorCode::polygon;
+}
+
+/// For a vertex on an EV event (one vertex and one edge among its generators, no plane): whether
+/// it lies exactly in the plane through the vertex and the edge. nullopt for other events.
+std::optional<bool> on_ev_plane(const Scene& scene, const SkeletonScene& sk, const VdhrVertex& v) {
+  std::vector<int> vertices;
+  std::vector<std::pair<int, int>> edges;
+  for (std::uint32_t code : v.provenance.generators) {
+    const auto index = static_cast<int>(internal::generator_index(code));
+    switch (internal::generator_kind(code)) {
+    case internal::GeneratorCode::vertex: vertices.push_back(index); break;
+    case internal::GeneratorCode::edge:
+      edges.emplace_back(sk.edges()[static_cast<std::size_t>(index)].v0, sk.edges()[static_cast<std::size_t>(index)].v1);
+      break;
+    default: return std::nullopt;
+    }
+  }
+  if (vertices.size() != 1 || edges.size() != 1) return std::nullopt;
+  const auto& pts = scene.vertices;
+  return orientation(v.position, pts[static_cast<std::size_t>(vertices[0])], pts[static_cast<std::size_t>(edges[0].first)],
+                     pts[static_cast<std::size_t>(edges[0].second)]) == Sign::zero;
+}
+
 VdhrOptions quick() {
   VdhrOptions o;
   o.min_area = 1e-2;
@@ -129,7 +159,9 @@ TEST_CASE("vdhr: the same solution on one thread and on two", "[radiosity][vdhr]
 TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[radiosity][vdhr][cornell]") {
   Scene scene = cornell_box();
   VdhrResult r = solve_vdhr(scene, quick());
-  int grid = 0, contacts = 0, maxima = 0;
+  int grid = 0, contacts = 0, maxima = 0, events = 0;
+  const Adjacency adjacency = Adjacency::build(scene);
+  const SkeletonScene sk(scene, adjacency);
   for (const VdhrVertex& v : r.vertices) {
     const Polygon& poly = scene.polygons[static_cast<std::size_t>(v.polygon)];
     std::vector<Point_3> pts = scene.points_of(poly);
@@ -137,15 +169,21 @@ TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[
     CHECK(sgn(dot(poly.normal, v.position - pts[0])) == 0); // exactly on the plane
     bool corner = std::find(pts.begin(), pts.end(), v.position) != pts.end();
     if (v.provenance.kind == ProvenanceKind::original) CHECK(corner);
-    else if (v.provenance.kind == ProvenanceKind::event) {
+    else if (v.provenance.kind == ProvenanceKind::event && is_contact(v.provenance)) {
       // On a contact made a constraint: the generator is a polygon that holds the vertex too
       REQUIRE(v.provenance.generators.size() == 1);
+      const std::uint32_t code = v.provenance.generators[0];
       bool held = false;
       for (int other : polygons_containing(scene, v.position))
         held = held || (other != v.polygon && scene.polygons[static_cast<std::size_t>(other)].number ==
-                                                  static_cast<int>(v.provenance.generators[0]));
+                                                  static_cast<int>(internal::generator_index(code)));
       CHECK(held);
       ++contacts;
+    } else if (v.provenance.kind == ProvenanceKind::event) {
+      // On a discontinuity: an EV event's vertex lies exactly in the plane of its vertex and edge
+      CHECK_FALSE(corner);
+      if (std::optional<bool> on = on_ev_plane(scene, sk, v)) CHECK(*on);
+      ++events;
     } else if (v.provenance.kind == ProvenanceKind::maximum) {
       // A light maximum: strictly inside, naming a polygon that this one exchanges light with
       REQUIRE(v.provenance.generators.size() == 1);
@@ -166,6 +204,7 @@ TEST_CASE("vdhr: every vertex lies on its polygon, and says what created it", "[
   CHECK(contacts >= 12);
   CHECK(maxima == static_cast<int>(r.stats.maxima));
   CHECK(maxima > 0); // the light's peak on the floor at least
+  CHECK((events == 0 || r.stats.discontinuity_segments > 0));
   CHECK(r.mesh.triangles.size() == r.stats.leaves);
 }
 

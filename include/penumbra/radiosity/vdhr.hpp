@@ -15,9 +15,14 @@
 //                          refinement links the receiver to the source's children
 //                          gather at every vertex, pull (Fig. 12)
 //
-// Until the discontinuity meshing lands, subdivision is regular at every iteration and the
-// visibility oracle is the minimal one: a link with a non-empty blocker list whose unoccluded
-// transfer is visible is refined.
+// The visibility oracle (sec. 6.3, Fig. 23) reads the skeleton's events between the link's two
+// polygons (skeleton/events.hpp): a link is refined for visibility where an event of a blocker in
+// its complete list crosses the receiver node and its estimated shadow ΔB is visible. Subdivision
+// is regular in the first two iterations; from the third a node crossed by visible events is cut
+// along the highest-ranked of them, inserted exactly as constrained segments (sec. 6.2, Fig. 22).
+// A vertex on an event has provenance `event` and the event's generators, coded as
+// radiosity/internal/event_oracle.hpp's GeneratorCode says (contacts: the touching polygon's number,
+// coded `polygon`).
 
 #include "penumbra/exact/degeneracy.hpp"
 #include "penumbra/io/report.hpp"
@@ -25,6 +30,7 @@
 #include "penumbra/radiosity/solution.hpp"
 #include "penumbra/radiosity/tone_map.hpp"
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -60,6 +66,9 @@ struct VdhrOptions {
   /// Insert the maxima of the sources' unoccluded radiosity on the receivers before the first
   /// refinement (paper sec. 6.2.1); `--no-maxima` turns it off, to show what it buys.
   bool maxima = true;
+  /// Cut receivers along the visible events from the third iteration (paper sec. 6.2);
+  /// `--no-discontinuities` keeps every subdivision regular (the oracle still reads the events).
+  bool discontinuities = true;
   ToneMapOptions tone;      ///< Ward's operator for the perceptual oracle
 };
 
@@ -73,6 +82,19 @@ struct VdhrVertex {
   Rgb irradiance{};         ///< H, gathered
   double form_factor_sum = 0; ///< Σ over every gathered source element of F(v, element)
   std::size_t sources = 0;  ///< source elements gathered from
+};
+
+/// A leaf triangle of the final mesh, exactly: its polygon and corners (indices into VdhrResult::vertices).
+struct VdhrLeaf {
+  int polygon = 0;
+  std::array<std::size_t, 3> corners{};
+};
+
+/// A constrained segment of a polygon's mesh (a contact or a discontinuity piece), exact, in 3D.
+struct VdhrConstraint {
+  int polygon = 0;
+  Point_3 a, b;
+  Provenance provenance;
 };
 
 struct VdhrStats {
@@ -93,6 +115,11 @@ struct VdhrStats {
   std::uint64_t pairs_facing = 0, pairs_facing_away = 0, pairs_unoccluded = 0, pairs_maybe_occluded = 0;
   std::uint64_t pairs_hidden = 0;   ///< facing pairs the skeleton's pair query rules out (no link)
   std::uint64_t maxima = 0;         ///< light maxima inserted as vertices (provenance maximum)
+  std::uint64_t event_pairs = 0;        ///< (source, receiver) polygon pairs whose events the oracle read
+  std::uint64_t event_pairs_failed = 0; ///< of those, pairs the event finder failed on (refined wherever something may block)
+  std::uint64_t discontinuity_segments = 0;             ///< event pieces inserted as constrained segments
+  std::uint64_t coincident_discontinuity_segments = 0;  ///< of those, pieces of events with several generator sets
+  std::uint64_t discontinuity_segments_skipped = 0;     ///< pieces the mesh refused (not inside the node)
   std::uint64_t skeleton_nodes = 0; ///< nodes of the Visibility Skeleton the pair query read
   std::uint64_t pairs_black_receiver = 0; ///< ordered pairs skipped: the receiver reflects nothing (Kd = 0)
   std::uint64_t contact_segments = 0;     ///< contact segments and flush outlines made mesh constraints
@@ -105,6 +132,8 @@ struct VdhrResult {
   SolutionMesh mesh;
   VdhrStats stats;
   std::vector<VdhrVertex> vertices;
+  std::vector<VdhrLeaf> leaves;             ///< the leaves of every polygon's hierarchy
+  std::vector<VdhrConstraint> constraints;  ///< as inserted, polygon by polygon
   std::vector<EffectDecision> effects;
   EnergyBalance energy;
   std::array<double, 3> emitted_rgb{}, absorbed_rgb{}, escaped_rgb{};
