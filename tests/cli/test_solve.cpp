@@ -141,6 +141,7 @@ TEST_CASE("solve refuses absurd options with exit 2", "[cli][solve]") {
       {"--predicates inexact --precision mpfr:128", "--precision"},
       {"--method hsa91 --predicates inexact", "--predicates"},
       {"--method hsa91 --no-maxima", "--no-maxima"},
+      {"--method hsa91 --no-discontinuities", "--no-discontinuities"},
       {"--method vdhr --tolerance 0", "--tolerance"},
   };
   for (const Case& c : cases) {
