@@ -73,6 +73,9 @@ void write_outputs(const std::string& out, const Scene& scene, const SolutionMes
   write_png(std::filesystem::path(out) / "render.png", tone_mapped(radiance, tone));
   write_png(std::filesystem::path(out) / "render_mesh.png",
             render_wireframe(mesh, camera, render.size.width, render.size.height, tone));
+  if (!mesh.triangle_edges.empty()) // the solver says which edges lie on its constraints (vdhr)
+    write_png(std::filesystem::path(out) / "render_discontinuities.png",
+              render_constraints(mesh, camera, render.size.width, render.size.height, tone));
   report.add_timing("output", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   report.memory_peak_bytes = peak_memory_bytes();
   report.tone_map = ToneMapRecord{tone.world_adaptation_luminance(), tone.options().display_max_luminance,
@@ -87,7 +90,8 @@ void write_outputs(const std::string& out, const Scene& scene, const SolutionMes
   write_report(report, std::filesystem::path(out) / "report.json");
   if (!quiet)
     std::cerr << "wrote " << out
-              << "/solution.ply, solution.glb, report.json, render.png, render.pfm, render_mesh.png (world adaptation "
+              << "/solution.ply, solution.glb, report.json, render.png, render.pfm, render_mesh.png"
+              << (mesh.triangle_edges.empty() ? "" : ", render_discontinuities.png") << " (world adaptation "
               << tone.world_adaptation_luminance() << " cd/m2)\n";
 }
 

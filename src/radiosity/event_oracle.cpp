@@ -103,10 +103,14 @@ const std::vector<OracleEvent>& EventOracle::events(int source, int receiver) {
   auto [it, fresh] = m_cache.try_emplace({source, receiver});
   if (!fresh) return it->second;
   try {
-    ReceiverEvents found = m_finder->between(source, receiver, 1e-6 * polygon_diameter(m_scene, receiver));
+    // The ranking needs the curves and their generators, not the kinds (an exact view a piece)
+    ReceiverEvents found = m_finder->between(source, receiver, 1e-6 * polygon_diameter(m_scene, receiver), false);
     for (const ReceiverEvent& e : found.events) {
       OracleEvent o = convert(e, receiver);
-      if (!o.blocker_polygons.empty() && o.path.size() >= 2) it->second.push_back(std::move(o));
+      if (o.blocker_polygons.empty() || o.path.size() < 2) continue;
+      o.source = source;
+      o.index = it->second.size();
+      it->second.push_back(std::move(o));
     }
   } catch (...) {
     m_cache.erase(it);
@@ -127,7 +131,6 @@ OracleEvent EventOracle::convert(const ReceiverEvent& e, int receiver) const {
     if (o.path.empty() || !(o.path.back() == p)) o.path.push_back(std::move(p));
   }
   o.ends = {to_vec(curve.front()), to_vec(curve.back())};
-  o.kind = e.kind;
   o.coincident = !e.coincident.empty() ||
                  std::find(e.tags.begin(), e.tags.end(), Degeneracy::coincident_discontinuities) != e.tags.end();
   o.provenance.kind = ProvenanceKind::event;

@@ -990,7 +990,8 @@ private:
   /// splits n regularly instead).
   bool insert_discontinuities(PolygonMesh& m, NodeId n, std::vector<RankedEvent> ranked) {
     std::sort(ranked.begin(), ranked.end(), [](const RankedEvent& a, const RankedEvent& b) {
-      return a.delta_b != b.delta_b ? a.delta_b > b.delta_b : a.event < b.event;
+      if (a.delta_b != b.delta_b) return a.delta_b > b.delta_b;
+      return std::pair{a.event->source, a.event->index} < std::pair{b.event->source, b.event->index};
     });
     const std::array<Point_2, 3> tri = m.corners_2d(n);
     std::set<const internal::OracleEvent*> done;
@@ -1254,6 +1255,52 @@ private:
     return out;
   }
 
+  /// Which leaf edges lie on a mesh constraint, in solution_mesh's triangle order: a
+  /// discontinuity (a visual event's piece) or a contact; exact, after a bounding-box prefilter.
+  std::vector<std::array<SolutionMesh::EdgeKind, 3>> constraint_edges() const {
+    using Kind = SolutionMesh::EdgeKind;
+    struct Segment {
+      Point_2 a, b;
+      std::array<double, 4> box; ///< x and y ranges, widened by a relative 1e-9 (a prefilter only)
+      Kind kind;
+    };
+    auto widened = [](double lo, double hi) {
+      const double margin = 1e-9 * std::max({1.0, std::abs(lo), std::abs(hi)});
+      return std::pair{lo - margin, hi + margin};
+    };
+    auto on_segment = [](const Segment& c, const Point_2& p) {
+      if (orientation(c.a, c.b, p) != Sign::zero) return false;
+      return sgn((p.x - c.a.x) * (p.x - c.b.x) + (p.y - c.a.y) * (p.y - c.b.y)) <= 0;
+    };
+    std::vector<std::array<Kind, 3>> out;
+    for (const PolygonMesh& m : m_meshes) {
+      std::vector<Segment> segments;
+      for (const MeshConstraint& k : m.h.constraints()) {
+        const bool contact = k.provenance.generators.size() == 1 &&
+                             internal::generator_kind(k.provenance.generators[0]) == internal::GeneratorCode::polygon;
+        const auto [x0, x1] = widened(std::min(to_real(k.a.x), to_real(k.b.x)), std::max(to_real(k.a.x), to_real(k.b.x)));
+        const auto [y0, y1] = widened(std::min(to_real(k.a.y), to_real(k.b.y)), std::max(to_real(k.a.y), to_real(k.b.y)));
+        segments.push_back({k.a, k.b, {x0, x1, y0, y1}, contact ? Kind::contact : Kind::discontinuity});
+      }
+      for (NodeId leaf : m.h.leaves()) {
+        std::array<Kind, 3> kinds{Kind::free, Kind::free, Kind::free};
+        const auto& c = m.h.corners(leaf);
+        for (std::size_t e = 0; e < 3; ++e) {
+          const Point_2 &a = m.h.vertex(c[e]).position, &b = m.h.vertex(c[(e + 1) % 3]).position;
+          const double ax = to_real(a.x), ay = to_real(a.y), bx = to_real(b.x), by = to_real(b.y);
+          for (const Segment& k : segments) {
+            const bool in_box = std::min(ax, bx) >= k.box[0] && std::max(ax, bx) <= k.box[1] && std::min(ay, by) >= k.box[2] &&
+                                std::max(ay, by) <= k.box[3];
+            if (!in_box || kinds[e] == Kind::discontinuity || k.kind <= kinds[e]) continue;
+            if (on_segment(k, a) && on_segment(k, b)) kinds[e] = k.kind;
+          }
+        }
+        out.push_back(kinds);
+      }
+    }
+    return out;
+  }
+
   void energy(VdhrResult& out) const;
   void effects(VdhrResult& out) const;
   void count(VdhrResult& out) const;
@@ -1450,6 +1497,7 @@ VdhrResult Solver::run() {
   m_stats.timings.emplace_back("of_which.events", m_seconds_events);
   m_stats.event_pairs = m_events ? m_events->pairs() : 0;
   out.mesh = solution_mesh();
+  out.mesh.triangle_edges = constraint_edges();
   energy(out);
   effects(out);
   out.stats = m_stats;

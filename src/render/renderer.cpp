@@ -25,13 +25,15 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 
 /// Mesh arrays agree in size and every index is in range; throws std::invalid_argument otherwise.
-void check_mesh(const SolutionMesh& mesh, bool need_levels) {
+void check_mesh(const SolutionMesh& mesh, bool need_levels, bool need_edges) {
   if (mesh.radiance.size() != mesh.positions.size())
     throw std::invalid_argument("render: radiance and positions differ in size");
   if (mesh.triangle_emitter.size() != mesh.triangles.size())
     throw std::invalid_argument("render: triangle_emitter and triangles differ in size");
   if (need_levels && mesh.triangle_level.size() != mesh.triangles.size())
     throw std::invalid_argument("render: triangle_level and triangles differ in size (needed for the wireframe)");
+  if (need_edges && mesh.triangle_edges.size() != mesh.triangles.size())
+    throw std::invalid_argument("render: triangle_edges and triangles differ in size (needed to draw the constraints)");
   if (mesh.triangles.size() > static_cast<std::size_t>(std::numeric_limits<unsigned>::max()) ||
       mesh.positions.size() > static_cast<std::size_t>(std::numeric_limits<unsigned>::max()))
     throw std::invalid_argument("render: mesh too large for Embree's 32-bit indices");
@@ -219,9 +221,15 @@ public:
     // Gouraud: interpolate the vertex radiance at the hit
     std::optional<Vec3> b = barycentric(tri, m_eye, d);
     if (!b) return {0, 0, 0};
-    if (m_options.wireframe) {
-      std::optional<int> level = edge_level(tri, hit->triangle, *b, px, py);
-      if (level) return wireframe_colour(*level);
+    if (m_options.wireframe || m_options.constraints) {
+      std::optional<std::size_t> edge = near_edge(tri, *b, px, py);
+      if (edge && m_options.constraints) {
+        using Kind = SolutionMesh::EdgeKind;
+        const Kind kind = m_mesh.triangle_edges[static_cast<std::size_t>(hit->triangle)][*edge];
+        if (kind == Kind::discontinuity) return {1, 0, 0};
+        if (kind == Kind::contact) return {0, 0.25f, 1};
+      }
+      if (edge && m_options.wireframe) return wireframe_colour(m_mesh.triangle_level[static_cast<std::size_t>(hit->triangle)]);
     }
     const std::array<int, 3>& v = m_mesh.triangles[static_cast<std::size_t>(hit->triangle)];
     // Barycentrics in double from the ray and the triangle's plane; a hit Embree (in float) finds
@@ -249,18 +257,18 @@ private:
   int m_width, m_height;
   double m_pixel_right = 0, m_pixel_up = 0; ///< image-plane size of a pixel at unit distance
 
-  /// The level of the triangle if the sample lies within line_width / 2 pixels of one of its
-  /// edges in screen space: each barycentric coordinate divided by the length of its screen-space
-  /// gradient (finite differences over one pixel) is the distance in pixels to the opposite edge.
-  std::optional<int> edge_level(const Triangle& tri, int t, const Vec3& b, double px, double py) const {
+  /// The edge of the triangle (k: from corner k to corner k + 1) the sample lies within
+  /// line_width / 2 pixels of in screen space, if any: each barycentric coordinate divided by the
+  /// length of its screen-space gradient (finite differences over one pixel) is the distance in
+  /// pixels to the opposite edge. A triangle seen edge-on is a line on screen: its first edge.
+  std::optional<std::size_t> near_edge(const Triangle& tri, const Vec3& b, double px, double py) const {
     const std::optional<Vec3> bx = barycentric(tri, m_eye, direction(px + 1, py));
     const std::optional<Vec3> by = barycentric(tri, m_eye, direction(px, py + 1));
-    const int level = m_mesh.triangle_level[static_cast<std::size_t>(t)];
-    if (!bx || !by) return level; // seen edge-on: the whole triangle is a line on screen
+    if (!bx || !by) return 0;
     for (std::size_t k = 0; k < 3; ++k) {
       const double gx = (*bx)[k] - b[k], gy = (*by)[k] - b[k];
       const double gradient = std::sqrt(gx * gx + gy * gy);
-      if (std::max(b[k], 0.0) < 0.5 * m_options.line_width * gradient) return level;
+      if (std::max(b[k], 0.0) < 0.5 * m_options.line_width * gradient) return (k + 1) % 3; // opposite corner k
     }
     return std::nullopt;
   }
@@ -272,7 +280,7 @@ template <class Put>
 void shade_image(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap* tone_map,
                  const RenderOptions& options, const Put& put) {
   check_options(width, height, options);
-  check_mesh(mesh, options.wireframe);
+  check_mesh(mesh, options.wireframe, options.constraints);
   const Shader shader(mesh, camera, width, height, tone_map, options);
 
   const int n = options.samples_per_axis;
@@ -329,6 +337,7 @@ LinearImage render_radiance(const SolutionMesh& mesh, const Camera& camera, int 
   LinearImage image;
   check_options(width, height, options);
   options.wireframe = false;
+  options.constraints = false;
   image.width = width;
   image.height = height;
   image.pixels.assign(pixel_index(0, height, width), {0, 0, 0});
@@ -363,6 +372,12 @@ Image8 render(const SolutionMesh& mesh, const Camera& camera, int width, int hei
     for (std::size_t k = 0; k < 3; ++k) p[k] = encode_srgb(c[k]);
   });
   return image;
+}
+
+Image8 render_constraints(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap& tone_map,
+                          RenderOptions options) {
+  options.constraints = true;
+  return render(mesh, camera, width, height, tone_map, options);
 }
 
 Image8 render_wireframe(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap& tone_map,

@@ -688,9 +688,9 @@ struct EventFinder::State {
   }
 
   /// Each curve cut where another event's polyline crosses or touches it; each piece's kind from
-  /// the exact view at a point of its interior on the curve.
+  /// the exact view at a point of its interior on the curve (if `kinds`).
   std::vector<ReceiverEvent> cut_at_crossings(const std::vector<ReceiverEvent>& events, const Plane& pl,
-                                              const ReceiverFrame& frame, int source, int receiver) const {
+                                              const ReceiverFrame& frame, int source, int receiver, bool kinds) const {
     std::vector<std::vector<Box2>> boxes;
     for (const ReceiverEvent& e : events) boxes.push_back(chord_boxes(e.polyline));
     std::vector<ReceiverEvent> out;
@@ -708,6 +708,10 @@ struct EventFinder::State {
           }
       }
       for (ReceiverEvent& piece : pieces_of(e, cuts, pl)) {
+        if (!kinds) {
+          out.push_back(std::move(piece));
+          continue;
+        }
         Vector_3 w = curve_normal(frame, pl.n, piece);
         if (w.is_zero()) throw std::logic_error("events: a curve with no normal at its sample");
         piece.kind = kind_at(source, receiver, piece.sample, w);
@@ -846,7 +850,7 @@ bool overlapping_segments(const ReceiverEvent& x, const ReceiverEvent& y) {
 
 } // namespace
 
-ReceiverEvents EventFinder::between(int source, int receiver, double tolerance) {
+ReceiverEvents EventFinder::between(int source, int receiver, double tolerance, bool kinds) {
   const Scene& scene = m->scene();
   ReceiverEvents out;
   out.source = source;
@@ -886,7 +890,8 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance) 
     m->plane_node_events(source, receiver, out);
     m->crossing_events(source, receiver, out);
   }
-  std::vector<ReceiverEvent> pieces = m->cut_at_crossings(out.events, pl, out.frame, source, receiver);
+  std::vector<ReceiverEvent> pieces = m->cut_at_crossings(out.events, pl, out.frame, source, receiver, kinds);
+  out.kinds = kinds;
   out.pieces = pieces.size();
   // Coincident curves: reported once, with every generator set (keyed by their exact text)
   std::vector<ReceiverEvent> merged;

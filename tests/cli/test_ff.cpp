@@ -182,7 +182,7 @@ TEST_CASE("ff --method skeleton agrees with --method exact", "[cli][ff][skeleton
   }
 }
 
-TEST_CASE("bench ff writes its table, CSV and plot; rays converge", "[cli][ff][bench]") {
+TEST_CASE("bench ff writes its table, CSV and plot, rays converge", "[cli][ff][bench]") {
   fs::path out = scratch("bench");
   RunResult r = run_cli("bench ff --points 6 --json --out " + shell_quote(out.string()));
   INFO(r.err);

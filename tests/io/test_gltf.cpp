@@ -119,7 +119,7 @@ TEST_CASE("a GLB has a node per object with faces, a primitive per run, bounds, 
   CHECK(colours[2][2] == 1.0f);
 }
 
-TEST_CASE("a GLB without faces has no buffer and no node; a name not UTF-8 is repaired; bad indices are refused",
+TEST_CASE("a GLB without faces has no buffer and no node, a name not UTF-8 is repaired, bad indices are refused",
           "[io][gltf]") {
   test::Glb empty = parse_glb(glb_bytes({}, {}, GltfObjects{{"a"}, {}}));
   CHECK(empty.bin.empty());
@@ -137,7 +137,7 @@ TEST_CASE("a GLB without faces has no buffer and no node; a name not UTF-8 is re
   CHECK_THROWS_AS(glb_bytes(f.vertices, f.triangles, f.objects), std::invalid_argument);
 }
 
-TEST_CASE("scene_objects gives each triangle the object of its polygon number, split faces included; the emitters",
+TEST_CASE("scene_objects gives each triangle the object of its polygon number, split faces included, the emitters",
           "[io][gltf]") {
   Scene scene;
   scene.objects = {Object{"x", {}}, Object{"y", {}}};

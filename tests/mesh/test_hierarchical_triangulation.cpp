@@ -341,7 +341,7 @@ TEST_CASE("conformity after random point and segment insertions at random leaves
   });
 }
 
-TEST_CASE("conformity in a non-convex polygon; exactly the segments leaving it are refused", "[mesh][prop]") {
+TEST_CASE("conformity in a non-convex polygon, exactly the segments leaving it are refused", "[mesh][prop]") {
   rc::prop("L shape", [] {
     auto ops = *rc::gen::container<std::vector<Op>>(*rc::gen::inRange(1, 10), gen_op(8));
     HierarchicalTriangulation h(l_shape());

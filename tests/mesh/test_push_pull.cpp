@@ -86,7 +86,7 @@ TEST_CASE("push reproduces a linear function exactly at every vertex of every le
   }
 }
 
-TEST_CASE("a constant is held at every level; one channel or five", "[mesh][pushpull]") {
+TEST_CASE("a constant is held at every level, one channel or five", "[mesh][pushpull]") {
   HierarchicalTriangulation h = sample_hierarchy(2);
   for (std::size_t channels : {std::size_t(1), std::size_t(5)}) {
     VertexField<Rational> b(h.vertex_count(), channels);

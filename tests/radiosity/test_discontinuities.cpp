@@ -110,7 +110,7 @@ std::vector<std::pair<Rational, Rational>> leaf_edges_on(const Boundary& b, cons
 
 TEST_CASE(
     "vdhr discontinuities: under a square light and a square blocker, the inserted segments lie exactly on the "
-    "umbra and penumbra boundaries derived by hand, each once; the leaves' edges follow them and no leaf straddles one",
+    "umbra and penumbra boundaries derived by hand, each once, the leaves' edges follow them and no leaf straddles one",
     "[radiosity][vdhr][discontinuities]") {
   Scene scene = light_blocker_floor();
   VdhrOptions o;
@@ -180,9 +180,26 @@ TEST_CASE(
       CHECK_FALSE((lo && hi && *lo<b.hi&& * hi> b.lo));
     }
   }
+
+  // 4. The edges the images draw as discontinuities (render_discontinuities.png) are leaf edges on
+  //    the event lines, in the leaves' order
+  REQUIRE(r.mesh.triangle_edges.size() == r.leaves.size());
+  int drawn = 0;
+  for (std::size_t t = 0; t < r.leaves.size(); ++t) {
+    if (r.leaves[t].polygon != 0) continue;
+    for (std::size_t e = 0; e < 3; ++e) {
+      if (r.mesh.triangle_edges[t][e] != SolutionMesh::EdgeKind::discontinuity) continue;
+      const Point_3& a = r.vertices[r.leaves[t].corners[e]].position;
+      const Point_3& b = r.vertices[r.leaves[t].corners[(e + 1) % 3]].position;
+      std::vector<Boundary> lines = event_lines();
+      CHECK(std::any_of(lines.begin(), lines.end(), [&](const Boundary& l) { return on(l, a, b); }));
+      ++drawn;
+    }
+  }
+  CHECK(drawn > 0);
 }
 
-TEST_CASE("vdhr discontinuities: --no-discontinuities inserts none, and the oracle still reads the events",
+TEST_CASE("vdhr discontinuities: --no-discontinuities inserts none and the oracle still reads the events",
           "[radiosity][vdhr][discontinuities]") {
   Scene scene = light_blocker_floor();
   VdhrOptions o;
@@ -196,7 +213,7 @@ TEST_CASE("vdhr discontinuities: --no-discontinuities inserts none, and the orac
   for (const VdhrConstraint& k : r.constraints) CHECK(is_contact(k.provenance));
 }
 
-TEST_CASE("event oracle: the pieces of a path inside a triangle, exactly", "[radiosity][discontinuities]") {
+TEST_CASE("event oracle: the pieces of a path inside a triangle are exact", "[radiosity][discontinuities]") {
   internal::OracleEvent e;
   e.path = {{-1, 0}, {1, 0}, {1, 2}};
   const std::array<Point_2, 3> tri{Point_2{0, -1}, Point_2{2, -1}, Point_2{0, 1}};

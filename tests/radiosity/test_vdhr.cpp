@@ -422,7 +422,7 @@ Scene floor_under(const std::string& light_vertices) {
 
 } // namespace
 
-TEST_CASE("vdhr light maxima: below a square light, at its foot by symmetry; none with --no-maxima",
+TEST_CASE("vdhr light maxima: below a square light, at its foot by symmetry, none with --no-maxima",
           "[radiosity][vdhr][maxima]") {
   // The light [-1,1]^2 at z = 2 facing down: the floor's unoccluded form factor is symmetric under
   // x -> -x and y -> -y and peaks at the origin, which no vertex of the floor's mesh samples

@@ -168,7 +168,7 @@ TEST_CASE("triangles sharing an edge: a segment, or an overlap when coplanar on 
   });
 }
 
-TEST_CASE("coplanar triangles: never a crossing; overlap exactly when a separating-axis test says so", "[regression][generators][prop]") {
+TEST_CASE("coplanar triangles: never a crossing, overlap exactly when a separating-axis test says so", "[regression][generators][prop]") {
   rc::prop("two triangles from one lattice plane", [] {
     std::vector<Point_3> p = *rc::gen::suchThat(coplanar_points(6), [](const std::vector<Point_3>& q) {
       return !collinear(q[0], q[1], q[2]) && !collinear(q[3], q[4], q[5]);

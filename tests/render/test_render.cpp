@@ -388,8 +388,11 @@ TEST_CASE("the image does not depend on the number of threads", "[render]") {
         render(mesh, cornell_box_camera(), 40, 30, tm, three).rgb);
 }
 
-TEST_CASE("the wireframe image differs from the plain one only near edges", "[render]") {
-  // A square split into four level-2 triangles around its centre
+namespace {
+
+/// The square square_facing_minus_z(1) as four triangles (centre, corner k, corner k + 1) at a
+/// level, grey 0.2.
+SolutionMesh square_around_centre(int level) {
   SolutionMesh mesh;
   const Vec3 c{0, 0, 0};
   const auto q = square_facing_minus_z(1);
@@ -401,9 +404,19 @@ TEST_CASE("the wireframe image differs from the plain one only near edges", "[re
     }
     mesh.triangles.push_back({base, base + 1, base + 2});
     mesh.triangle_polygon.push_back(0);
-    mesh.triangle_level.push_back(2);
+    mesh.triangle_level.push_back(level);
     mesh.triangle_emitter.push_back(false);
   }
+  return mesh;
+}
+
+} // namespace
+
+TEST_CASE("the wireframe image differs from the plain one only near edges", "[render]") {
+  // A square split into four level-2 triangles around its centre
+  const Vec3 c{0, 0, 0};
+  const auto q = square_facing_minus_z(1);
+  const SolutionMesh mesh = square_around_centre(2);
   const ToneMap tm(50);
   const Camera cam = looking_along_z(4, 40);
   const int w = 80, h = 60;
@@ -445,6 +458,47 @@ TEST_CASE("the wireframe image differs from the plain one only near edges", "[re
   CHECK(wireframe_colour(2) == std::array<float, 3>{0, 0, 1});
   CHECK(wireframe_colour(3) == std::array<float, 3>{1, 0, 0});
   CHECK(wireframe_colour(7) == wireframe_colour(1));
+}
+
+TEST_CASE("the constraints image draws only the edges on constraints: discontinuities red and contacts blue",
+          "[render]") {
+  // A square split into four triangles around its centre; the diagonal from the centre to corner
+  // 0 is a discontinuity (edge 0 of triangle 0, edge 2 of triangle 3), the one to corner 1 a
+  // contact (edge 0 of triangle 1, edge 2 of triangle 0), everything else free
+  using Kind = SolutionMesh::EdgeKind;
+  const Vec3 c{0, 0, 0};
+  const auto q = square_facing_minus_z(1);
+  SolutionMesh mesh = square_around_centre(1);
+  mesh.triangle_edges.assign(4, {Kind::free, Kind::free, Kind::free});
+  mesh.triangle_edges[0][0] = Kind::discontinuity;
+  mesh.triangle_edges[3][2] = Kind::discontinuity;
+  mesh.triangle_edges[1][0] = Kind::contact;
+  mesh.triangle_edges[0][2] = Kind::contact;
+  const ToneMap tm(50);
+  const Camera cam = looking_along_z(4, 40);
+  const int w = 80, h = 60;
+  const LinearImage plain = render_linear(mesh, cam, w, h, tm);
+  RenderOptions o;
+  o.constraints = true;
+  const LinearImage drawn = render_linear(mesh, cam, w, h, tm, o);
+  const std::array<std::array<double, 2>, 2> red{project(cam, c, w, h), project(cam, q[0], w, h)};
+  const std::array<std::array<double, 2>, 2> blue{project(cam, c, w, h), project(cam, q[1], w, h)};
+  int reds = 0, blues = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const double dr = distance_to_segment({x + 0.5, y + 0.5}, red[0], red[1]);
+      const double db = distance_to_segment({x + 0.5, y + 0.5}, blue[0], blue[1]);
+      const std::array<float, 3>& p = drawn.at(x, y);
+      INFO("pixel " << x << ", " << y << ": " << dr << " px from the discontinuity, " << db << " from the contact");
+      if (dr > 2 && db > 2) CHECK(p == plain.at(x, y)); // free edges and faces as in the plain image
+      reds += p[0] > 0.5f && p[1] < 0.1f && p[2] < 0.1f;
+      blues += p[2] > 0.5f && p[0] < 0.1f;
+    }
+  CHECK(reds > 10); // the diagonal, about 18 px long on screen
+  CHECK(blues > 10);
+  SolutionMesh without = mesh;
+  without.triangle_edges.clear();
+  CHECK_THROWS_AS(render_constraints(without, cam, 10, 10, tm), std::invalid_argument);
 }
 
 TEST_CASE("render rejects bad sizes, cameras, options and meshes", "[render]") {

@@ -126,7 +126,7 @@ TEST_CASE("a malformed or repeated camera comment is an error naming file and li
   }
 }
 
-TEST_CASE("is_enclosure: a box facing inward is a room; facing outward, open or half bare it is not",
+TEST_CASE("is_enclosure: a box facing inward is a room, facing outward, open or half bare it is not",
           "[render][camera]") {
   const Vec3 lo{0, 0, 0}, hi{4, 3, 5};
   CHECK(is_enclosure(box(lo, hi, true)));

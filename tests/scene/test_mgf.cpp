@@ -249,7 +249,7 @@ TEST_CASE("an MGF face with a seam to a hole is cut exactly into triangles", "[s
   }
 }
 
-TEST_CASE("MGF sides 2 stays one-sided with a warning; two_sided adds each reverse", "[scene][mgf]") {
+TEST_CASE("MGF sides 2 stays one-sided with a warning, two_sided adds each reverse", "[scene][mgf]") {
   std::string text = "m light =\n ed 100\nm white =\n rd 0.5\n"
                      "v l0 =\n p 0 0 0\nv l1 =\n p 1 0 0\nv l2 =\n p 1 1 0\nv l3 =\n p 0 1 0\n"
                      "m light\nf l0 l1 l2 l3\nm white\nxf -t 0 0 1\nf l3 l2 l1 l0\nxf\n";

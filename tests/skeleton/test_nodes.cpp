@@ -814,7 +814,7 @@ TEST_CASE("Cornell box nodes: exact incidence, free segments, invariance of node
                           SkeletonArcs::build(*moved->skeleton, moved->nodes).counts());
 }
 
-TEST_CASE("penumbra skeleton --json counts nodes; --check passes", "[skeleton][cli]") {
+TEST_CASE("penumbra skeleton --json counts nodes, --check passes", "[skeleton][cli]") {
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "penumbra_skeleton_cli";
   std::filesystem::create_directories(dir);
   {
@@ -1032,7 +1032,7 @@ TEST_CASE("two parallel triangles: 18 EV arcs across, 12 Fv arcs in the planes",
   sample_pencil_arcs(*b, arcs, 6);
 }
 
-TEST_CASE("triangle over a square: the strict checker passes; sampled lines agree", "[skeleton][arcs]") {
+TEST_CASE("triangle over a square: the strict checker passes, sampled lines agree", "[skeleton][arcs]") {
   auto b = build(triangle_over_square);
   SkeletonArcs arcs = arcs_of(*b);
   INFO(describe(arcs.counts()));

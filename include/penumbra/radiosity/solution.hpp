@@ -6,6 +6,7 @@
 #include "penumbra/scene/scene.hpp"
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 namespace penumbra {
@@ -18,6 +19,10 @@ struct SolutionMesh {
   std::vector<int> triangle_polygon;         ///< the scene polygon number of each triangle
   std::vector<int> triangle_level;           ///< depth of the triangle in its hierarchy (0: unsubdivided)
   std::vector<bool> triangle_emitter;        ///< the triangle belongs to a light source
+  /// Per triangle and edge k (corner k to corner k + 1): the mesh constraint it lies on, if any.
+  /// Empty when the solver does not say (hsa91's meshes have no constraints).
+  enum class EdgeKind : std::uint8_t { free, contact, discontinuity };
+  std::vector<std::array<EdgeKind, 3>> triangle_edges;
 };
 
 } // namespace penumbra

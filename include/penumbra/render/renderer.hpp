@@ -19,6 +19,9 @@ struct RenderOptions {
   int samples_per_axis = 2; ///< n × n stratified samples a pixel on a regular grid (1: the pixel centre only)
   int threads = 2;          ///< image rows are shared round-robin among this many std::threads
   bool wireframe = false;   ///< draw the edges of the leaf triangles over the image
+  /// Draw the leaf edges that lie on mesh constraints (SolutionMesh::triangle_edges) over the
+  /// image: discontinuities red, contacts blue (the paper's Fig. 24 (g)); with wireframe, these win.
+  bool constraints = false;
   double line_width = 1.0;  ///< wireframe line width in pixels
 };
 
@@ -41,7 +44,9 @@ std::array<float, 3> wireframe_colour(int level);
 /// miss shows black. Where an emitter and another triangle coincide (the Cornell light lies in the
 /// ceiling's plane), the front-facing emitter wins when its hit distance is within a relative 1e-5
 /// of the nearest. With options.wireframe, a sample within line_width / 2 pixels (in screen space)
-/// of an edge of its triangle takes that triangle's wireframe_colour(level) instead.
+/// of an edge of its triangle takes that triangle's wireframe_colour(level) instead; with
+/// options.constraints, one near an edge on a constraint (SolutionMesh::triangle_edges) takes red
+/// for a discontinuity, blue for a contact (before the wireframe's colour).
 /// Throws std::invalid_argument for an invalid camera, a size outside [1, max_image_side], bad
 /// options, or a mesh whose arrays disagree in size or whose indices are out of range;
 /// std::runtime_error if Embree fails. Exact: no (float rays). Cost: one Embree scene build, then
@@ -50,7 +55,8 @@ LinearImage render_linear(const SolutionMesh& mesh, const Camera& camera, int wi
                           const ToneMap& tone_map, const RenderOptions& options = {});
 
 /// The same rays as render_linear, each pixel the mean over its samples of the interpolated linear
-/// radiance (W/(m² sr), B/π) instead of its display value: render.pfm. options.wireframe is ignored.
+/// radiance (W/(m² sr), B/π) instead of its display value: render.pfm. options.wireframe and
+/// options.constraints are ignored.
 /// Throws as render_linear.
 LinearImage render_radiance(const SolutionMesh& mesh, const Camera& camera, int width, int height,
                             RenderOptions options = {});
@@ -63,6 +69,12 @@ Image8 tone_mapped(const LinearImage& radiance, const ToneMap& tone_map);
 /// render_linear, sRGB-encoded to 8 bits (encode_srgb), ready for write_png.
 Image8 render(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap& tone_map,
               const RenderOptions& options = {});
+
+/// render with options.constraints set: the discontinuities and contacts the solver inserted drawn
+/// over the shaded image (render_discontinuities.png). Throws std::invalid_argument if the mesh
+/// has no triangle_edges.
+Image8 render_constraints(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap& tone_map,
+                          RenderOptions options = {});
 
 /// render with options.wireframe set: the same image with the leaf mesh edges drawn over it.
 Image8 render_wireframe(const SolutionMesh& mesh, const Camera& camera, int width, int height, const ToneMap& tone_map,

@@ -129,6 +129,7 @@ struct ReceiverEvents {
   std::size_t plane_nodes = 0; ///< events of nodes lying in the receiver's plane (convex receivers)
   std::size_t pieces = 0;      ///< events after cutting the curves where others cross them
   bool facing = false;         ///< some point of each is strictly in front of the other
+  bool kinds = true;           ///< the events' kinds were classified (else each is penumbra_interior)
 };
 
 /// Events between polygons of one scene, with the lazy arcs shared between requests.
@@ -148,9 +149,11 @@ public:
   /// one of them; this takes the arcs of the source's and the receiver's neighbours and contact
   /// partners too and keeps those whose lines reach both at the free segment's ends, so the
   /// answer does not depend on polygon order. `tolerance` is the polyline's (a length; callers
-  /// pass a fraction of the receiver's diameter).
+  /// pass a fraction of the receiver's diameter). Without `kinds`, no piece's kind is classified
+  /// (each stays penumbra_interior; ReceiverEvents::kinds says so): what a caller that only needs
+  /// the curves and their generators asks, since the kinds cost one exact view per piece.
   /// Exact; cost: the lazy arcs of the polygons named, one exact view per event (its kind).
-  ReceiverEvents between(int source, int receiver, double tolerance);
+  ReceiverEvents between(int source, int receiver, double tolerance, bool kinds = true);
 
 private:
   struct State;

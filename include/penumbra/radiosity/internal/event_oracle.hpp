@@ -46,9 +46,12 @@ struct OracleEvent {
   /// The blocker generators as 3D segments (a vertex as a segment of length 0): l1 is measured to them
   std::vector<std::array<Vec3, 2>> blocker_parts;
   double blocker_diameter = 0; ///< D(b): the largest diameter of those polygons
-  EventKind kind = EventKind::penumbra_interior;
-  bool coincident = false; ///< reported for several generator sets at once
-  Provenance provenance;   ///< event, with the coded generators
+  bool coincident = false;     ///< reported for several generator sets at once
+  /// The source polygon and the event's place among the pair's: with the receiver, a key that
+  /// does not depend on memory (the ranking breaks ties by it)
+  int source = -1;
+  std::size_t index = 0;
+  Provenance provenance; ///< event, with the coded generators
 };
 
 /// The events of each (source, receiver) polygon pair, built on first request.
@@ -63,7 +66,7 @@ public:
   /// The events of `source` on `receiver` (polygon indices), those with a blocker generator
   /// (the others bound no shadow: a contact, already a constraint). Throws what the event finder
   /// throws (std::runtime_error on a configuration it cannot classify).
-  /// Exact; cost on first request: EventFinder::between.
+  /// Exact; cost on first request: EventFinder::between without the kinds.
   const std::vector<OracleEvent>& events(int source, int receiver);
 
   std::size_t pairs() const { return m_cache.size(); }
