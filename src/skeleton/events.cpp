@@ -693,7 +693,8 @@ struct EventFinder::State {
                                               const ReceiverFrame& frame, int source, int receiver, bool kinds) const {
     std::vector<std::vector<Box2>> boxes;
     for (const ReceiverEvent& e : events) boxes.push_back(chord_boxes(e.polyline));
-    std::vector<ReceiverEvent> out;
+    std::vector<std::vector<ReceiverEvent>> parts(events.size());
+    std::size_t total = 0;
     for (std::size_t i = 0; i < events.size(); ++i) {
       const ReceiverEvent& e = events[i];
       std::set<std::pair<Rational, std::size_t>> cuts; // (parameter in [0, 1] on chord k, k)
@@ -707,17 +708,20 @@ struct EventFinder::State {
               cuts.insert({c, k});
           }
       }
-      for (ReceiverEvent& piece : pieces_of(e, cuts, pl)) {
-        if (!kinds) {
-          out.push_back(std::move(piece));
-          continue;
-        }
+      parts[i] = pieces_of(e, cuts, pl);
+      total += parts[i].size();
+      if (!kinds) continue;
+      for (ReceiverEvent& piece : parts[i]) {
         Vector_3 w = curve_normal(frame, pl.n, piece);
         if (w.is_zero()) throw std::logic_error("events: a curve with no normal at its sample");
         piece.kind = kind_at(source, receiver, piece.sample, w);
-        out.push_back(std::move(piece));
       }
     }
+    // Moved into one vector of the right size: a growing vector would copy them (GMP's moves may throw)
+    std::vector<ReceiverEvent> out;
+    out.reserve(total);
+    for (std::vector<ReceiverEvent>& p : parts)
+      for (ReceiverEvent& piece : p) out.push_back(std::move(piece));
     return out;
   }
 
@@ -733,6 +737,7 @@ struct EventFinder::State {
         if (s > at.back() && s < 1) at.push_back(s);
       at.push_back(1);
       const Point_3 &a = e.ends[0].rational, &b = e.ends[1].rational;
+      out.reserve(at.size() - 1); // ReceiverEvent copies where a vector grows: GMP's moves may throw
       for (std::size_t k = 0; k + 1 < at.size(); ++k) {
         ReceiverEvent p = e;
         p.ends[0] = k == 0 ? e.ends[0] : cut_end(a + at[k] * (b - a));
@@ -750,6 +755,7 @@ struct EventFinder::State {
       if (v > at.back() && v + 1 < e.polyline.size()) at.push_back(v);
     }
     at.push_back(e.polyline.size() - 1);
+    out.reserve(at.size() - 1);
     Regulus g = regulus_of(e.support);
     for (std::size_t k = 0; k + 1 < at.size(); ++k) {
       ReceiverEvent p = e;
@@ -859,8 +865,10 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance, 
   out.facing = facing(scene, source, receiver) && facing(scene, receiver, source);
   Plane pl = plane_of(scene, receiver);
   std::set<std::pair<ArcSupport, std::array<int, 2>>> seen;
-  for (int qr : m->partners[static_cast<std::size_t>(receiver)])
-    for (const Arc& a : m->lazy.ending_on(qr)) {
+  for (int qr : m->partners[static_cast<std::size_t>(receiver)]) {
+    const std::vector<Arc> arcs = m->lazy.ending_on(qr);
+    out.events.reserve(out.events.size() + arcs.size()); // a growing vector would copy the events
+    for (const Arc& a : arcs) {
       if (!m->reaches(a, source, receiver, qr) || !seen.insert({a.support, a.nodes}).second) continue;
       ++out.arcs;
       if (m->on_receiver(a, receiver)) {
@@ -886,6 +894,7 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance, 
       ev.sample = *sample;
       out.events.push_back(std::move(ev));
     }
+  }
   if (m->convex(receiver)) {
     m->plane_node_events(source, receiver, out);
     m->crossing_events(source, receiver, out);
@@ -895,6 +904,7 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance, 
   out.pieces = pieces.size();
   // Coincident curves: reported once, with every generator set (keyed by their exact text)
   std::vector<ReceiverEvent> merged;
+  merged.reserve(pieces.size());
   std::map<std::string, std::size_t> by_curve;
   for (ReceiverEvent& ev : pieces) {
     auto [it, fresh] = by_curve.try_emplace(curve_key(ev), merged.size());
