@@ -73,6 +73,7 @@ template <class F>
 void for_each_piece_inside(const OracleEvent& e, const std::array<Point_2, 3>& tri, F&& f) {
   for (std::size_t k = 0; k + 1 < e.path.size(); ++k) {
     const Point_2 &a = e.path[k], &b = e.path[k + 1];
+    if (a == b) continue; // a point: no piece
     std::optional<std::pair<Rational, Rational>> t = clip_to_triangle(a, b, tri);
     if (!t || t->first == t->second) continue;
     const Point_2 p = at(a, b, t->first), q = at(a, b, t->second);
