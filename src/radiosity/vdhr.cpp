@@ -3,6 +3,7 @@
 #include "penumbra/radiosity/internal/event_oracle.hpp"
 
 #include "penumbra/parallel.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/formfactor/contour_mpfr.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
@@ -28,6 +29,7 @@
 #include <span>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace penumbra {
 
@@ -392,55 +394,107 @@ private:
   /// Link receiver node r to source node s, its blocker list from `candidates` (the list of a link
   /// whose nodes hold these: complete for them too) or, without, from the whole scene.
   int add_link(int receiver, NodeId r, int source, NodeId s, const std::vector<int>* candidates) {
-    PolygonMesh& m = m_meshes[static_cast<std::size_t>(receiver)];
-    if (m.links_at.size() <= r) m.links_at.resize(static_cast<std::size_t>(r) + 1);
+    if (std::optional<int> existing = find_link(receiver, r, source, s)) return *existing;
+    auto t0 = Clock::now();
+    Element re = element(m_meshes[static_cast<std::size_t>(receiver)], r), se = element(m_meshes[static_cast<std::size_t>(source)], s);
+    std::vector<int> blockers;
+    if (!candidates) blockers = m_shafts.blocker_list(re, se);
+    else if (!candidates->empty()) blockers = m_shafts.blocker_list(re, se, *candidates);
+    m_seconds_lists += std::chrono::duration<double>(Clock::now() - t0).count();
+    return add_listed_link(receiver, r, source, s, std::move(blockers));
+  }
+
+  /// The live link from source node s to receiver node r, if there is one.
+  std::optional<int> find_link(int receiver, NodeId r, int source, NodeId s) const {
+    const PolygonMesh& m = m_meshes[static_cast<std::size_t>(receiver)];
+    if (m.links_at.size() <= r) return std::nullopt;
     for (int l : m.links_at[r])
       if (m_links[static_cast<std::size_t>(l)].alive && m_links[static_cast<std::size_t>(l)].source == source &&
           m_links[static_cast<std::size_t>(l)].s == s)
         return l; // already there (links re-homed from two dead nodes)
+    return std::nullopt;
+  }
+
+  /// Link receiver node r to source node s with the blocker list given (complete for them).
+  int add_listed_link(int receiver, NodeId r, int source, NodeId s, std::vector<int> blockers) {
+    if (std::optional<int> existing = find_link(receiver, r, source, s)) return *existing;
+    PolygonMesh& m = m_meshes[static_cast<std::size_t>(receiver)];
+    if (m.links_at.size() <= r) m.links_at.resize(static_cast<std::size_t>(r) + 1);
     Link link;
     link.receiver = receiver;
     link.source = source;
     link.r = r;
     link.s = s;
-    auto t0 = Clock::now();
-    Element re = element(m, r), se = element(m_meshes[static_cast<std::size_t>(source)], s);
-    if (!candidates) link.blockers = m_shafts.blocker_list(re, se);
-    else if (!candidates->empty()) link.blockers = m_shafts.blocker_list(re, se, *candidates);
-    m_seconds_lists += std::chrono::duration<double>(Clock::now() - t0).count();
+    link.blockers = std::move(blockers);
     m_links.push_back(std::move(link));
     int id = static_cast<int>(m_links.size()) - 1;
     m.links_at[r].push_back(id);
     return id;
   }
 
+  /// What one receiver's initial links need: per linked (source, level-0 node), the blocker list;
+  /// and the pair counts, each unordered pair counted from its smaller polygon.
+  struct ReceiverLinks {
+    std::vector<std::tuple<int, NodeId, std::vector<int>>> links; ///< (source, receiver node, blocker list)
+    std::uint64_t facing_away = 0, facing = 0, hidden = 0, unoccluded = 0, maybe_occluded = 0, black = 0;
+  };
+
+  /// Receiver a's initial links, each node's list from the pair's (exact shaft tests; const, so
+  /// that receivers can be taken on threads).
+  ReceiverLinks receiver_links(std::size_t a) const {
+    ReceiverLinks out;
+    const std::size_t np = m_meshes.size();
+    for (std::size_t b = 0; b < np; ++b) {
+      if (a == b) continue;
+      if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
+        out.facing_away += a < b;
+        continue;
+      }
+      if (a < b) ++out.facing;
+      if (!m_pairs.may_see(static_cast<int>(a), static_cast<int>(b))) {
+        out.hidden += a < b;
+        continue;
+      }
+      std::vector<int> pair_list = m_shafts.potential_blockers(static_cast<int>(a), static_cast<int>(b));
+      if (a < b) ++(pair_list.empty() ? out.unoccluded : out.maybe_occluded);
+      const PolygonMesh& r = m_meshes[a];
+      if (mean(r.rho) <= 0) {
+        ++out.black;
+        continue;
+      }
+      const Element se = element(m_meshes[b], m_meshes[b].h.root());
+      for (NodeId n : r.h.nodes_at_level(0)) {
+        std::vector<int> list = pair_list.empty() ? std::vector<int>{} : m_shafts.blocker_list(element(r, n), se, pair_list);
+        out.links.emplace_back(static_cast<int>(b), n, std::move(list));
+      }
+    }
+    return out;
+  }
+
   /// Initial links (paper sec. 4.1): every level-0 triangle of a receiver to every polygon in
   /// front of it that is in front of the receiver and that the skeleton's pair query does not
-  /// rule out; no link to a receiver that reflects nothing.
+  /// rule out; no link to a receiver that reflects nothing. Receivers on the threads, links added
+  /// in receiver order (the same links whatever the thread count).
   void initial_links() {
-    std::size_t np = m_meshes.size();
-    for (std::size_t a = 0; a < np; ++a)
-      for (std::size_t b = 0; b < np; ++b) {
-        if (a == b) continue;
-        if (!can_exchange(m_scene, static_cast<int>(a), static_cast<int>(b))) {
-          m_stats.pairs_facing_away += a < b;
-          continue;
-        }
-        if (a < b) ++m_stats.pairs_facing;
-        if (!m_pairs.may_see(static_cast<int>(a), static_cast<int>(b))) {
-          m_stats.pairs_hidden += a < b;
-          continue;
-        }
-        std::vector<int> pair_list = m_shafts.potential_blockers(static_cast<int>(a), static_cast<int>(b));
-        if (a < b) ++(pair_list.empty() ? m_stats.pairs_unoccluded : m_stats.pairs_maybe_occluded);
-        PolygonMesh& r = m_meshes[a];
-        if (mean(r.rho) <= 0) {
-          ++m_stats.pairs_black_receiver;
-          continue;
-        }
-        for (NodeId n : r.h.nodes_at_level(0))
-          add_link(static_cast<int>(a), n, static_cast<int>(b), m_meshes[b].h.root(), &pair_list);
-      }
+    const std::size_t np = m_meshes.size();
+    std::vector<ReceiverLinks> found(np);
+    PhaseProgress meter(&m_progress, "vdhr initial links", np, "receivers");
+    auto t0 = Clock::now();
+    parallel_for(np, static_cast<unsigned>(m_o.threads), [&](std::size_t a, unsigned) {
+      found[a] = receiver_links(a);
+      meter.advance();
+    });
+    m_seconds_lists += std::chrono::duration<double>(Clock::now() - t0).count();
+    for (std::size_t a = 0; a < np; ++a) {
+      const ReceiverLinks& f = found[a];
+      m_stats.pairs_facing_away += f.facing_away;
+      m_stats.pairs_facing += f.facing;
+      m_stats.pairs_hidden += f.hidden;
+      m_stats.pairs_unoccluded += f.unoccluded;
+      m_stats.pairs_maybe_occluded += f.maybe_occluded;
+      m_stats.pairs_black_receiver += f.black;
+      for (const auto& [b, n, list] : f.links) add_listed_link(static_cast<int>(a), n, b, m_meshes[static_cast<std::size_t>(b)].h.root(), list);
+    }
   }
 
   // --- Gather at vertices (paper sec. 4.2.1, Fig. 12) ---------------------------------------
