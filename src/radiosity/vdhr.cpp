@@ -486,14 +486,15 @@ private:
     });
     m_seconds_lists += std::chrono::duration<double>(Clock::now() - t0).count();
     for (std::size_t a = 0; a < np; ++a) {
-      const ReceiverLinks& f = found[a];
+      ReceiverLinks& f = found[a];
       m_stats.pairs_facing_away += f.facing_away;
       m_stats.pairs_facing += f.facing;
       m_stats.pairs_hidden += f.hidden;
       m_stats.pairs_unoccluded += f.unoccluded;
       m_stats.pairs_maybe_occluded += f.maybe_occluded;
       m_stats.pairs_black_receiver += f.black;
-      for (const auto& [b, n, list] : f.links) add_listed_link(static_cast<int>(a), n, b, m_meshes[static_cast<std::size_t>(b)].h.root(), list);
+      for (auto& [b, n, list] : f.links)
+        add_listed_link(static_cast<int>(a), n, b, m_meshes[static_cast<std::size_t>(b)].h.root(), std::move(list));
     }
   }
 
