@@ -53,6 +53,7 @@ penumbra_fuzz_target(obj_loader CORPORA tests/data/bad ${penumbra_top_scenes} de
 penumbra_fuzz_target(mgf_loader CORPORA tests/data/bad tests/data/mgf)
 penumbra_fuzz_target(decimal)
 penumbra_fuzz_target(predicates)
+penumbra_fuzz_target(convex_difference)
 penumbra_fuzz_target(cdt DEPS penumbra_mesh)
 penumbra_fuzz_target(view)
 penumbra_fuzz_target(point_view CORPORA fuzz/corpus/view)

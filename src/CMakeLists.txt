@@ -54,7 +54,7 @@ penumbra_module(skeleton
           skeleton/node_finder.cpp skeleton/arcs.cpp skeleton/point_view.cpp skeleton/check.cpp skeleton/pairs.cpp skeleton/events.cpp skeleton/skeleton.cpp
   DEPS penumbra_exact penumbra_scene penumbra_view)
 penumbra_module(view
-  SOURCES view/box_tree.cpp view/visible_region.cpp view/shaft.cpp view/double_view.cpp view/split_view.cpp
+  SOURCES view/box_tree.cpp view/convex_difference.cpp view/visible_region.cpp view/shaft.cpp view/double_view.cpp view/split_view.cpp
           view/view_batch.cpp
   DEPS penumbra_exact penumbra_scene)
 

@@ -27,6 +27,7 @@ add_executable(penumbra_tests
   skeleton/test_pairs.cpp
   skeleton/test_events.cpp
   view/test_visible_region.cpp
+  view/test_convex_difference.cpp
   view/test_double_view.cpp
   view/test_view_update.cpp
   view/test_limit_region.cpp

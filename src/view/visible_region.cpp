@@ -6,6 +6,7 @@
 #include "penumbra/scene/internal/polygon_split.hpp"
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/view/internal/box_tree.hpp"
+#include "penumbra/view/internal/convex_difference.hpp"
 
 #include <span>
 
@@ -404,6 +405,21 @@ bool covers(const std::vector<Point_2>& c, const std::vector<Point_2>& s) {
   return true;
 }
 
+/// The source as convex pieces for the subtraction: itself if convex, else its ear-clipped triangles.
+std::vector<std::vector<Point_2>> convex_pieces(const std::vector<Point_2>& s2) {
+  const Sign turn = sgn(signed_area_2x(s2)) > 0 ? Sign::negative : Sign::positive; // a reflex turn
+  bool convex = true;
+  for (std::size_t i = 0; i < s2.size() && convex; ++i)
+    convex = orientation(s2[i], s2[(i + 1) % s2.size()], s2[(i + 2) % s2.size()]) != turn;
+  if (convex) return {s2};
+  std::optional<std::vector<std::array<int, 3>>> tris = internal::ear_clip(s2);
+  if (!tris) throw std::logic_error("visible_region: a source element could not be triangulated (not simple)");
+  std::vector<std::vector<Point_2>> pieces;
+  for (const std::array<int, 3>& t : *tris)
+    pieces.push_back({s2[static_cast<std::size_t>(t[0])], s2[static_cast<std::size_t>(t[1])], s2[static_cast<std::size_t>(t[2])]});
+  return pieces;
+}
+
 /// Subtract the cutters' union from the source (2D, in the source's frame) and tag every vertex
 /// of what is left; the region's loops.
 void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std::vector<Point_2>& s2,
@@ -418,10 +434,7 @@ void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std:
   } else if (std::any_of(cutters.begin(), cutters.end(), [&](const std::vector<Point_2>& c) { return covers(c, s2); })) {
     // One (convex) cutter hides the whole source: nothing is left, no Boolean operation needed
   } else {
-    for (PolygonWithHoles_2& piece : difference(s2, cutters)) {
-      loops2.push_back(std::move(piece.outer));
-      for (std::vector<Point_2>& hole : piece.holes) loops2.push_back(std::move(hole));
-    }
+    loops2 = internal::subtract_convex(convex_pieces(s2), cutters);
   }
   for (const std::vector<Point_2>& loop2 : loops2) {
     std::vector<RegionVertex> loop;
