@@ -174,12 +174,14 @@ struct ProjectedBlocker {
 
 struct ExactViewer::Impl {
   const Scene* scene = nullptr;
+  bool clip_first = false; ///< ViewConstruction::clip_then_project
   std::vector<PreparedPolygon> polygons;
   internal::BoxTree tree;
 };
 
-ExactViewer::ExactViewer(const Scene& scene) : m_impl(std::make_unique<Impl>()) {
+ExactViewer::ExactViewer(const Scene& scene, ViewConstruction construction) : m_impl(std::make_unique<Impl>()) {
   m_impl->scene = &scene;
+  m_impl->clip_first = construction == ViewConstruction::clip_then_project;
   std::vector<internal::Box3> boxes;
   for (const Polygon& poly : scene.polygons) {
     // Triangulate each polygon once, in its own plane
@@ -212,6 +214,27 @@ ViewpointSide ExactViewer::side(int source, const Point_3& p) const {
 
 namespace {
 
+/// The orientation of (a, b, c), from intervals where they decide it.
+int filtered_orientation(const Point_2& a, const Point_2& b, const Point_2& c) {
+  const Interval ax = to_interval(a.x), ay = to_interval(a.y);
+  int s = certain_sign((to_interval(b.x) - ax) * (to_interval(c.y) - ay) - (to_interval(b.y) - ay) * (to_interval(c.x) - ax));
+  return s != uncertain ? s : static_cast<int>(orientation(a, b, c));
+}
+
+/// The convex hull of a source's points, counter-clockwise: the points themselves when every turn
+/// is strictly to one side (a simple polygon, so convex: every element of a hierarchy), else CGAL's.
+std::vector<Point_2> source_hull(const std::vector<Point_2>& s2) {
+  int turn = 0;
+  for (std::size_t i = 0; i < s2.size(); ++i) {
+    int o = filtered_orientation(s2[i], s2[(i + 1) % s2.size()], s2[(i + 2) % s2.size()]);
+    if (o == 0 || (turn != 0 && o != turn)) return convex_hull(s2);
+    turn = o;
+  }
+  std::vector<Point_2> hull = s2;
+  if (turn < 0) std::reverse(hull.begin(), hull.end());
+  return hull;
+}
+
 /// The pyramid (p, source element): planes through p and each edge of the source's convex hull,
 /// and the source's half-space; with the central projection from p onto the source's plane.
 struct Pyramid {
@@ -221,13 +244,15 @@ struct Pyramid {
   Rational h;            ///< δ(p) > 0
   std::vector<HalfSpace> planes;
   std::vector<std::pair<IntervalVector_3, Interval>> approx_planes; ///< enclosures of m and m·o per plane
-  std::vector<Point_2> s2; ///< the source element's points in the frame
+  std::vector<Point_2> s2;    ///< the source element's points in the frame
+  std::vector<Point_2> hull2; ///< their convex hull, counter-clockwise in the frame
 
   Pyramid(const Vector_3& normal, const std::vector<Point_3>& s3, const Point_3& viewpoint)
       : p(viewpoint), frame(normal, s3[0]), source_side{normal, s3[0]}, h(source_side.value(viewpoint)) {
     for (const Point_3& v : s3) s2.push_back(frame.to_2d(v));
+    hull2 = source_hull(s2);
     std::vector<Point_3> hull3;
-    for (const Point_2& q : convex_hull(s2)) hull3.push_back(frame.to_3d(q));
+    for (const Point_2& q : hull2) hull3.push_back(frame.to_3d(q));
     Vector_3 centroid_offset{0, 0, 0};
     for (const Point_3& v : hull3) centroid_offset = centroid_offset + (v - p);
     for (std::size_t i = 0; i < hull3.size(); ++i) {
@@ -255,8 +280,10 @@ struct Pyramid {
     return false;
   }
   /// X' = p + (X - p) h / (h - δ(X)), in the source's 2D frame
-  Point_2 project(const Point_3& x) const {
-    Rational t = h / (h - source_side.value(x));
+  Point_2 project(const Point_3& x) const { return project(x, source_side.value(x)); }
+  /// The same with δ(X) known.
+  Point_2 project(const Point_3& x, const Rational& delta) const {
+    Rational t = h / (h - delta);
     return frame.to_2d(p + t * (x - p));
   }
   bool contains(const Point_3& v) const {
@@ -264,21 +291,79 @@ struct Pyramid {
   }
 };
 
+/// Whether the interiors of two convex polygons of positive area, counter-clockwise, overlap: no
+/// edge of either has the other on its closed outer side (separating axes). Exact, filtered.
+bool interiors_overlap(const std::vector<Point_2>& a, const std::vector<Point_2>& b) {
+  auto separates = [](const std::vector<Point_2>& x, const std::vector<Point_2>& y) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (std::all_of(y.begin(), y.end(), [&](const Point_2& q) { return filtered_orientation(x[i], x[(i + 1) % x.size()], q) <= 0; }))
+        return true;
+    return false;
+  };
+  return !separates(a, b) && !separates(b, a);
+}
+
+/// Project polygon b's triangles whole and keep those whose projection overlaps the source's hull:
+/// valid when every vertex lies strictly between p's plane parallel to the source and the source's
+/// plane or on the latter (0 <= δ < h), where the central projection from p maps the polygon's plane
+/// onto the source's one to one, segments to segments; clipping to the pyramid then commutes with
+/// projecting (the pyramid's sides project onto the hull's edge lines), and the subtraction only
+/// reads the cutters inside the source. The cutters are the clipped ones extended beyond the hull.
+bool project_whole(const Pyramid& pyr, const PreparedPolygon& prep, const std::vector<Rational>& delta,
+                   std::vector<std::vector<Point_2>>& cutters, std::vector<Point_2>& projected) {
+  projected.clear();
+  for (std::size_t i = 0; i < prep.points.size(); ++i) projected.push_back(pyr.project(prep.points[i], delta[i]));
+  std::size_t before = cutters.size();
+  for (const std::array<int, 3>& t : prep.triangles) {
+    std::vector<Point_2> tri{projected[static_cast<std::size_t>(t[0])], projected[static_cast<std::size_t>(t[1])],
+                             projected[static_cast<std::size_t>(t[2])]};
+    int turn = filtered_orientation(tri[0], tri[1], tri[2]);
+    if (turn == 0) continue; // cannot happen: p is not in b's plane
+    if (turn < 0) std::swap(tri[1], tri[2]);
+    if (interiors_overlap(tri, pyr.hull2)) cutters.push_back(std::move(tri));
+  }
+  return cutters.size() > before;
+}
+
 /// Clip polygon b's triangles to the pyramid and project them as cutters; keep its projected
 /// vertices and edges for tagging. False if it removes nothing: seen edge-on from p, coplanar with
 /// the source or behind it (it meets open sight lines at most at their ends), or outside.
+/// With `clip_first` false, a polygon wholly between p's parallel plane and the source's plane is
+/// projected whole instead (project_whole), the same cutters inside the source at less cost.
 bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const PreparedPolygon& prep,
-                     std::vector<std::vector<Point_2>>& cutters, std::vector<ProjectedBlocker>& blockers) {
+                     std::vector<std::vector<Point_2>>& cutters, std::vector<ProjectedBlocker>& blockers,
+                     bool clip_first) {
   if (pyr.certainly_outside(prep.approx)) return false;
   HalfSpace bplane{normal, prep.points[0]};
   if (sgn(bplane.value(pyr.p)) == 0) return false;
-  bool any_positive = false, any_negative = false;
+  bool any_positive = false, any_negative = false, in_slab = true;
+  std::vector<Rational> delta;
+  delta.reserve(prep.points.size());
   for (const Point_3& v : prep.points) {
-    int sg = sgn(pyr.source_side.value(v));
+    delta.push_back(pyr.source_side.value(v));
+    int sg = sgn(delta.back());
     any_positive |= sg > 0;
     any_negative |= sg < 0;
+    in_slab = in_slab && sg >= 0 && delta.back() < pyr.h;
   }
   if (!any_positive) return false;
+  if (!clip_first && in_slab) {
+    std::vector<Point_2> projected;
+    if (!project_whole(pyr, prep, delta, cutters, projected)) return false;
+    ProjectedBlocker pb;
+    pb.polygon = b;
+    std::size_t nv = prep.points.size();
+    for (std::size_t i = 0; i < nv; ++i) {
+      const Point_3 &v = prep.points[i], &w = prep.points[(i + 1) % nv];
+      pb.vertices.push_back(pyr.contains(v) ? std::optional<Point_2>(projected[i]) : std::nullopt);
+      // The projected edge whole: a region vertex lies in the source, where it is on the whole
+      // projected edge exactly when it is on the clipped one
+      pb.edges.push_back(clip_segment(v, w, pyr.planes) ? std::optional(std::make_pair(projected[i], projected[(i + 1) % nv]))
+                                                        : std::nullopt);
+    }
+    blockers.push_back(std::move(pb));
+    return true;
+  }
   std::size_t before = cutters.size();
   for (const std::array<int, 3>& t : prep.triangles) {
     std::vector<Point_3> piece{prep.points[static_cast<std::size_t>(t[0])], prep.points[static_cast<std::size_t>(t[1])],
@@ -502,7 +587,7 @@ VisibleRegion ExactViewer::view(const Element& source, const Point_3& p, std::op
     if (b == source.polygon) continue;
     ++region.candidates;
     if (project_blocker(pyr, b, sc.polygons.at(static_cast<std::size_t>(b)).normal,
-                        m_impl->polygons[static_cast<std::size_t>(b)], cutters, blockers)) {
+                        m_impl->polygons[static_cast<std::size_t>(b)], cutters, blockers, m_impl->clip_first)) {
       ++region.blockers;
       region.blocker_polygons.push_back(b);
     }
@@ -741,7 +826,7 @@ LimitRegion ExactViewer::limit(const Element& source, const Point_3& v, const Ve
   std::vector<Point_2> s2;
   for (const Point_3& x : s3) s2.push_back(frame.to_2d(x));
   std::vector<Point_3> hull3;
-  for (const Point_2& q : convex_hull(s2)) hull3.push_back(frame.to_3d(q));
+  for (const Point_2& q : source_hull(s2)) hull3.push_back(frame.to_3d(q));
   LimitShadows shadows{frame, hull3, {}, {}, {}};
   std::vector<std::vector<Point_2>> projected;
   std::vector<ProjectedBlocker> blockers;
@@ -763,7 +848,7 @@ LimitRegion ExactViewer::limit(const Element& source, const Point_3& v, const Ve
       for (std::size_t k : holding[i]) removed |= add_touching_shadow(shadows, v, u, b, m, prep, prep.triangles[k]);
     } else if (pyr) {
       // Continuity: b is projected from v
-      removed = project_blocker(*pyr, b, m, prep, projected, blockers);
+      removed = project_blocker(*pyr, b, m, prep, projected, blockers, m_impl->clip_first);
     } else {
       for (const std::array<int, 3>& t : prep.triangles)
         removed |= add_in_plane_shadow(shadows, v, source_side, b, prep, t);

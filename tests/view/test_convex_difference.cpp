@@ -75,12 +75,12 @@ TEST_CASE("convex difference: where the boundary runs straight past a cutter's v
 }
 
 TEST_CASE(
-    "convex difference: a hole touching the boundary is a loop of its own; parts touching at a point are one loop",
+    "convex difference: a hole touching the boundary is a loop of its own, and parts touching at a point are one loop",
     "[view][exact][degenerate]") {
   // A diamond with its lowest vertex on the source's bottom edge: the outer loop keeps (4, 0)
   std::vector<Loop> got = subtract_convex({square8}, {{pt(4, 0), pt(6, 2), pt(4, 4), pt(2, 2)}});
-  CHECK(canonical_loops(got) ==
-        canonical_loops({{pt(0, 0), pt(4, 0), pt(8, 0), pt(8, 8), pt(0, 8)}, {pt(4, 0), pt(2, 2), pt(4, 4), pt(6, 2)}}));
+  CHECK(canonical_loops(got) == canonical_loops({{pt(0, 0), pt(4, 0), pt(8, 0), pt(8, 8), pt(0, 8)},
+                                                 {pt(4, 0), pt(2, 2), pt(4, 4), pt(6, 2)}}));
   // Two quadrants removed: the other two touch at (4, 4) and form one loop through it twice
   got =
       subtract_convex({square8}, {{pt(0, 4), pt(4, 4), pt(4, 8), pt(0, 8)}, {pt(4, 0), pt(8, 0), pt(8, 4), pt(4, 4)}});

@@ -16,6 +16,7 @@
 #include "support/run.hpp"
 #include "support/scene_files.hpp"
 #include "support/scene_text.hpp"
+#include "view/limit_checks.hpp"
 #include "view/sampling.hpp"
 
 #include <catch2/catch.hpp>
@@ -97,6 +98,22 @@ std::vector<Scene> corpus_scenes() {
     if (lr.scene) out.push_back(std::move(*lr.scene));
   }
   return out;
+}
+
+/// A random pair of distinct polygons: the source whole or one triangle of its subdivision, the
+/// receiver whole; nullopt when the two draws coincide.
+struct RandomLink {
+  int src, rcv;
+  Element source, receiver;
+};
+
+std::optional<RandomLink> random_link(const Scene& s, std::mt19937& rng, bool whole_source) {
+  int np = static_cast<int>(s.polygons.size());
+  int src = std::uniform_int_distribution<int>(0, np - 1)(rng), rcv = std::uniform_int_distribution<int>(0, np - 1)(rng);
+  if (src == rcv) return std::nullopt;
+  std::vector<Element> pieces = subdivided(s, src);
+  Element source = whole_source ? Element::whole(s, src) : pieces[rng() % pieces.size()];
+  return RandomLink{src, rcv, std::move(source), Element::whole(s, rcv)};
 }
 
 } // namespace
@@ -182,16 +199,12 @@ TEST_CASE("views from complete blocker lists equal the Boolean reference over th
   for (const Scene& s : corpus_scenes()) {
     ExactViewer viewer(s);
     ShaftCuller shafts(s);
-    int np = static_cast<int>(s.polygons.size());
     int links = sanitized_build ? 3 : 16;
     for (int k = 0; k < links; ++k) {
-      int src = std::uniform_int_distribution<int>(0, np - 1)(rng),
-          rcv = std::uniform_int_distribution<int>(0, np - 1)(rng);
-      if (src == rcv) continue;
-      std::vector<Element> pieces = subdivided(s, src);
-      Element source = k % 2 ? Element::whole(s, src) : pieces[rng() % pieces.size()];
+      std::optional<RandomLink> link = random_link(s, rng, k % 2 == 1);
+      if (!link) continue;
+      const auto& [src, rcv, source, receiver] = *link;
       elements += k % 2 == 0;
-      Element receiver = Element::whole(s, rcv);
       std::vector<int> list = shafts.blocker_list(source, receiver);
       for (int t = 0; t < 6; ++t) {
         Point_3 p = random_point(receiver.points, rng, t % 3);
@@ -209,6 +222,56 @@ TEST_CASE("views from complete blocker lists equal the Boolean reference over th
   CHECK(compared > 300);
   CHECK(occluded > 20);
   CHECK(elements > 50);
+}
+
+TEST_CASE("blockers projected whole give the regions of blockers clipped to the pyramid first, tags included",
+          "[view][update][prop][degenerate]") {
+  // The default construction projects a blocker between the viewpoint's parallel plane and the
+  // source's plane whole; the clip-first construction (paper sec. 4.2.1) is the check. Points on
+  // the receivers' edges and vertices make the coincidences (a blocker vertex on a sight line
+  // through a source vertex, a blocker resting on the receiver) common.
+  std::mt19937 rng(13);
+  int compared = 0, occluded = 0, limits = 0;
+  auto generators_by_point = [](const VisibleRegion& r) {
+    std::vector<std::tuple<Point_3, RegionVertexKind, std::vector<ViewGenerator>, std::vector<Degeneracy>>> out;
+    for (const std::vector<RegionVertex>& loop : r.loops)
+      for (const RegionVertex& v : loop) out.emplace_back(v.point, v.kind, v.generators, v.tags);
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return compare_xyz(std::get<0>(a), std::get<0>(b)) < 0; });
+    return out;
+  };
+  for (const Scene& s : corpus_scenes()) {
+    ExactViewer viewer(s), clip_first(s, ViewConstruction::clip_then_project);
+    ShaftCuller shafts(s);
+    for (int k = 0; k < (sanitized_build ? 3 : 16); ++k) {
+      std::optional<RandomLink> link = random_link(s, rng, k % 2 == 1);
+      if (!link) continue;
+      const auto& [src, rcv, source, receiver] = *link;
+      std::vector<int> list = shafts.blocker_list(source, receiver);
+      for (int t = 0; t < 6; ++t) {
+        Point_3 p = random_point(receiver.points, rng, t % 3);
+        VisibleRegion a = viewer.visible_region(source, p), b = clip_first.visible_region(source, p);
+        INFO("source " << src << " receiver " << rcv << " at " << to_string(p) << "\nprojected whole:\n"
+                       << describe(a) << "clipped first:\n"
+                       << describe(b));
+        CHECK(same_region(a, b));
+        CHECK(generators_by_point(a) == generators_by_point(b));
+        ++compared;
+        occluded += !b.unoccluded;
+        // The one-sided limit into the receiver, from its points on edges and vertices
+        if (t % 3 == 0) continue;
+        Vector_3 u = limit_checks::centroid(receiver.points) - p;
+        if (u.is_zero()) continue;
+        LimitRegion la = viewer.limit_region(source, p, u, list), lb = clip_first.limit_region(source, p, u, list);
+        CHECK(same_region(la.region, lb.region));
+        CHECK(generators_by_point(la.region) == generators_by_point(lb.region));
+        CHECK(la.tags == lb.tags);
+        ++limits;
+      }
+    }
+  }
+  CHECK(compared > 300);
+  CHECK(occluded > 20);
+  CHECK(limits > 100);
 }
 
 TEST_CASE("views of many points on 1, 2 and 4 threads: each the view computed alone, in query order",

@@ -117,11 +117,21 @@ struct LimitRegion {
                                 ///< point_on_source_edge (v on a source element edge's line)
 };
 
+/// How a blocker's cutters are formed; both give the same regions, exactly.
+enum class ViewConstruction {
+  /// A blocker wholly between P's plane parallel to the source and the source's plane is projected
+  /// whole, and its triangles overlapping the source's hull are the cutters; others as below
+  project_then_clip,
+  /// Every blocker triangle clipped to the pyramid in 3D, then projected (the construction of
+  /// paper sec. 4.2.1, Fig. 9; kept to check the default against)
+  clip_then_project,
+};
+
 /// Builds exact views of a scene's polygons. Construction triangulates every polygon and builds a
 /// bounding-volume hierarchy over them (once per scene); queries are then independent and const.
 class ExactViewer {
 public:
-  explicit ExactViewer(const Scene& scene);
+  explicit ExactViewer(const Scene& scene, ViewConstruction construction = ViewConstruction::project_then_clip);
   ~ExactViewer();
   ExactViewer(ExactViewer&&) noexcept;
   ExactViewer& operator=(ExactViewer&&) noexcept;
