@@ -8,7 +8,9 @@
 //   - the region's exact vector area points along the source's normal and is at most the source's;
 //   - unoccluded means exactly the source; no blocker means unoccluded;
 //   - exact point sampling (tests/view/sampling.hpp): each decided dyadic sample of the source is
-//     visible (no segment-triangle hit, exact orientations) iff the region contains it.
+//     visible (no segment-triangle hit, exact orientations) iff the region contains it;
+//   - the clip-first construction (ViewConstruction::clip_then_project) gives the same region, and
+//     every vertex the same generators and tags.
 #include "view_input.hpp"
 
 #include "../tests/view/sampling.hpp"
@@ -43,5 +45,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (blockers == 0) FUZZ_CHECK(r.unoccluded);
   SamplingCheck c = check_by_sampling(s, r, 24, seed);
   FUZZ_CHECK_MSG(c.mismatches == 0, c.first_mismatch + scene);
+  // The clip-first construction: the same loops, and each vertex the same generators and tags
+  VisibleRegion clipped = ExactViewer(s, ViewConstruction::clip_then_project).visible_region(0, p);
+  FUZZ_CHECK_MSG(same_region(r, clipped), "projected whole:\n" + describe(r) + "clipped first:\n" + describe(clipped) + scene);
+  FUZZ_CHECK_MSG(vertex_generators(r) == vertex_generators(clipped),
+                 "projected whole:\n" + describe(r) + "clipped first:\n" + describe(clipped) + scene);
   return 0;
 }

@@ -168,7 +168,28 @@ struct ProjectedBlocker {
   std::vector<std::optional<Point_2>> vertices; ///< projection of vertex i if it lies in the pyramid
   std::vector<std::optional<std::pair<Point_2, Point_2>>> edges; ///< projected clipped edge i
   bool crosses_source_plane = false;
+  /// Set when the blocker was projected whole (project_whole): `vertices` and `edges` are then the
+  /// whole projections, which hold a point q of the source exactly when the clipped ones do, except
+  /// that an edge meeting the pyramid in a single point counts at q only if it reaches the source's
+  /// hull (this) with length from q (edge_reaches_hull)
+  const std::vector<Point_2>* hull = nullptr;
 };
+
+/// Whether the segment [a, b] through q, a point of the closed convex hull (counter-clockwise),
+/// meets the hull in more than q: one of its directions from q points into the closed hull at q,
+/// on the inner side of every hull edge whose line holds q.
+bool edge_reaches_hull(const Point_2& q, const Point_2& a, const Point_2& b, const std::vector<Point_2>& hull) {
+  auto into = [&](const Point_2& e) {
+    if (e == q) return false;
+    for (std::size_t i = 0; i < hull.size(); ++i) {
+      const Point_2 &h0 = hull[i], &h1 = hull[(i + 1) % hull.size()];
+      if (orientation(h0, h1, q) == Sign::zero && orientation(h0, h1, {q.x + (e.x - q.x), q.y + (e.y - q.y)}) == Sign::negative)
+        return false;
+    }
+    return true;
+  };
+  return into(a) || into(b);
+}
 
 } // namespace
 
@@ -350,16 +371,16 @@ bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const Pr
   if (!clip_first && in_slab) {
     std::vector<Point_2> projected;
     if (!project_whole(pyr, prep, delta, cutters, projected)) return false;
+    // The whole projections: a point of the source is the projection of a vertex in the slab only
+    // if the vertex lies on its sight line before it, in the pyramid; on a whole projected edge
+    // only if the edge's point behind it lies in the pyramid
     ProjectedBlocker pb;
     pb.polygon = b;
+    pb.hull = &pyr.hull2;
     std::size_t nv = prep.points.size();
     for (std::size_t i = 0; i < nv; ++i) {
-      const Point_3 &v = prep.points[i], &w = prep.points[(i + 1) % nv];
-      pb.vertices.push_back(pyr.contains(v) ? std::optional<Point_2>(projected[i]) : std::nullopt);
-      // The projected edge whole: a region vertex lies in the source, where it is on the whole
-      // projected edge exactly when it is on the clipped one
-      pb.edges.push_back(clip_segment(v, w, pyr.planes) ? std::optional(std::make_pair(projected[i], projected[(i + 1) % nv]))
-                                                        : std::nullopt);
+      pb.vertices.push_back(projected[i]);
+      pb.edges.push_back(std::make_pair(projected[i], projected[(i + 1) % nv]));
     }
     blockers.push_back(std::move(pb));
     return true;
@@ -450,6 +471,7 @@ RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::ve
       const std::optional<Point_2>& e1 = pb.vertices[(i + 1) % nb];
       if ((e0 && *e0 == q) || (e1 && *e1 == q)) continue; // the edge's own endpoint
       if (!on_closed_segment(q, pb.edges[i]->first, pb.edges[i]->second)) continue;
+      if (pb.hull && !edge_reaches_hull(q, pb.edges[i]->first, pb.edges[i]->second, *pb.hull)) continue;
       rv.generators.push_back({ViewGenerator::Kind::blocker_edge, pb.polygon, static_cast<int>(i)});
       edge_lines.insert(edge_key(b3[i], by_3d(b3, i + 1)));
     }

@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace penumbra::view_checks {
@@ -122,6 +123,17 @@ inline std::vector<std::vector<std::pair<Point_3, RegionVertexKind>>> canonical(
     return compare_xyz(a.front().first, b.front().first) < 0;
   });
   return loops;
+}
+
+/// Every vertex of a region with its kind, generators and tags, sorted by point: equal for regions
+/// built differently with the same vertices, whatever the loops' order and starting points.
+inline std::vector<std::tuple<Point_3, RegionVertexKind, std::vector<ViewGenerator>, std::vector<Degeneracy>>>
+vertex_generators(const VisibleRegion& r) {
+  std::vector<std::tuple<Point_3, RegionVertexKind, std::vector<ViewGenerator>, std::vector<Degeneracy>>> out;
+  for (const std::vector<RegionVertex>& loop : r.loops)
+    for (const RegionVertex& v : loop) out.emplace_back(v.point, v.kind, v.generators, v.tags);
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return compare_xyz(std::get<0>(a), std::get<0>(b)) < 0; });
+  return out;
 }
 
 /// Equal regions: the same canonical loops (points and kinds), vector area and blockers.

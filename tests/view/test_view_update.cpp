@@ -232,13 +232,6 @@ TEST_CASE("blockers projected whole give the regions of blockers clipped to the 
   // through a source vertex, a blocker resting on the receiver) common.
   std::mt19937 rng(13);
   int compared = 0, occluded = 0, limits = 0;
-  auto generators_by_point = [](const VisibleRegion& r) {
-    std::vector<std::tuple<Point_3, RegionVertexKind, std::vector<ViewGenerator>, std::vector<Degeneracy>>> out;
-    for (const std::vector<RegionVertex>& loop : r.loops)
-      for (const RegionVertex& v : loop) out.emplace_back(v.point, v.kind, v.generators, v.tags);
-    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return compare_xyz(std::get<0>(a), std::get<0>(b)) < 0; });
-    return out;
-  };
   for (const Scene& s : corpus_scenes()) {
     ExactViewer viewer(s), clip_first(s, ViewConstruction::clip_then_project);
     ShaftCuller shafts(s);
@@ -254,7 +247,7 @@ TEST_CASE("blockers projected whole give the regions of blockers clipped to the 
                        << describe(a) << "clipped first:\n"
                        << describe(b));
         CHECK(same_region(a, b));
-        CHECK(generators_by_point(a) == generators_by_point(b));
+        CHECK(vertex_generators(a) == vertex_generators(b));
         ++compared;
         occluded += !b.unoccluded;
         // The one-sided limit into the receiver, from its points on edges and vertices
@@ -263,7 +256,7 @@ TEST_CASE("blockers projected whole give the regions of blockers clipped to the 
         if (u.is_zero()) continue;
         LimitRegion la = viewer.limit_region(source, p, u, list), lb = clip_first.limit_region(source, p, u, list);
         CHECK(same_region(la.region, lb.region));
-        CHECK(generators_by_point(la.region) == generators_by_point(lb.region));
+        CHECK(vertex_generators(la.region) == vertex_generators(lb.region));
         CHECK(la.tags == lb.tags);
         ++limits;
       }
