@@ -1,5 +1,7 @@
 #include "penumbra/exact/predicates.hpp"
 
+#include "penumbra/exact/interval.hpp"
+
 namespace penumbra {
 
 Sign orientation(const Point_3& a, const Point_3& b, const Point_3& c, const Point_3& d) {
@@ -7,6 +9,10 @@ Sign orientation(const Point_3& a, const Point_3& b, const Point_3& c, const Poi
 }
 
 Sign orientation(const Point_2& a, const Point_2& b, const Point_2& c) {
+  // Intervals first: most calls are far from degenerate and decided without GMP arithmetic
+  const Interval ax = to_interval(a.x), ay = to_interval(a.y);
+  int s = certain_sign((to_interval(b.x) - ax) * (to_interval(c.y) - ay) - (to_interval(b.y) - ay) * (to_interval(c.x) - ax));
+  if (s != uncertain) return static_cast<Sign>(s);
   return sign_of((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
 }
 
@@ -19,6 +25,22 @@ Vector_3 newell_normal(std::span<const Point_3> polygon) {
   const Point_3& o = polygon[0];
   for (std::size_t i = 1; i + 1 < polygon.size(); ++i) n = n + cross(polygon[i] - o, polygon[i + 1] - o);
   return n;
+}
+
+Sign area_sign(std::span<const Point_2> polygon) {
+  if (polygon.size() < 3) return Sign::zero;
+  // The fan of cross products about the first point, in intervals; exact where they cannot decide
+  const Interval ox = to_interval(polygon[0].x), oy = to_interval(polygon[0].y);
+  Interval sum = Interval::point(0);
+  Interval px = to_interval(polygon[1].x) - ox, py = to_interval(polygon[1].y) - oy;
+  for (std::size_t i = 2; i < polygon.size(); ++i) {
+    Interval qx = to_interval(polygon[i].x) - ox, qy = to_interval(polygon[i].y) - oy;
+    sum = sum + (px * qy - py * qx);
+    px = qx;
+    py = qy;
+  }
+  int s = certain_sign(sum);
+  return s != uncertain ? static_cast<Sign>(s) : sign_of(signed_area_2x(polygon));
 }
 
 Rational signed_area_2x(std::span<const Point_2> polygon) {

@@ -34,7 +34,7 @@ std::optional<Piece> make_piece(const std::vector<Point_2>& poly) {
     if (pts.empty() || !(pts.back() == p)) pts.push_back(p);
   while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
   if (pts.size() < 3) return std::nullopt;
-  int s = sgn(signed_area_2x(pts));
+  int s = static_cast<int>(area_sign(pts));
   if (s == 0) return std::nullopt;
   if (s < 0) std::reverse(pts.begin(), pts.end());
   Piece piece;

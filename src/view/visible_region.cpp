@@ -235,19 +235,12 @@ ViewpointSide ExactViewer::side(int source, const Point_3& p) const {
 
 namespace {
 
-/// The orientation of (a, b, c), from intervals where they decide it.
-int filtered_orientation(const Point_2& a, const Point_2& b, const Point_2& c) {
-  const Interval ax = to_interval(a.x), ay = to_interval(a.y);
-  int s = certain_sign((to_interval(b.x) - ax) * (to_interval(c.y) - ay) - (to_interval(b.y) - ay) * (to_interval(c.x) - ax));
-  return s != uncertain ? s : static_cast<int>(orientation(a, b, c));
-}
-
 /// The convex hull of a source's points, counter-clockwise: the points themselves when every turn
 /// is strictly to one side (a simple polygon, so convex: every element of a hierarchy), else CGAL's.
 std::vector<Point_2> source_hull(const std::vector<Point_2>& s2) {
   int turn = 0;
   for (std::size_t i = 0; i < s2.size(); ++i) {
-    int o = filtered_orientation(s2[i], s2[(i + 1) % s2.size()], s2[(i + 2) % s2.size()]);
+    int o = static_cast<int>(orientation(s2[i], s2[(i + 1) % s2.size()], s2[(i + 2) % s2.size()]));
     if (o == 0 || (turn != 0 && o != turn)) return convex_hull(s2);
     turn = o;
   }
@@ -317,7 +310,7 @@ struct Pyramid {
 bool interiors_overlap(const std::vector<Point_2>& a, const std::vector<Point_2>& b) {
   auto separates = [](const std::vector<Point_2>& x, const std::vector<Point_2>& y) {
     for (std::size_t i = 0; i < x.size(); ++i)
-      if (std::all_of(y.begin(), y.end(), [&](const Point_2& q) { return filtered_orientation(x[i], x[(i + 1) % x.size()], q) <= 0; }))
+      if (std::all_of(y.begin(), y.end(), [&](const Point_2& q) { return orientation(x[i], x[(i + 1) % x.size()], q) != Sign::positive; }))
         return true;
     return false;
   };
@@ -338,9 +331,9 @@ bool project_whole(const Pyramid& pyr, const PreparedPolygon& prep, const std::v
   for (const std::array<int, 3>& t : prep.triangles) {
     std::vector<Point_2> tri{projected[static_cast<std::size_t>(t[0])], projected[static_cast<std::size_t>(t[1])],
                              projected[static_cast<std::size_t>(t[2])]};
-    int turn = filtered_orientation(tri[0], tri[1], tri[2]);
-    if (turn == 0) continue; // cannot happen: p is not in b's plane
-    if (turn < 0) std::swap(tri[1], tri[2]);
+    Sign turn = orientation(tri[0], tri[1], tri[2]);
+    if (turn == Sign::zero) continue; // cannot happen: p is not in b's plane
+    if (turn == Sign::negative) std::swap(tri[1], tri[2]);
     if (interiors_overlap(tri, pyr.hull2)) cutters.push_back(std::move(tri));
   }
   return cutters.size() > before;
@@ -505,7 +498,7 @@ RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::ve
 
 /// Whether the convex polygon c (either orientation) holds every point of s in its closed region.
 bool covers(const std::vector<Point_2>& c, const std::vector<Point_2>& s) {
-  const Sign turn = sgn(signed_area_2x(c)) > 0 ? Sign::negative : Sign::positive; // the outer side
+  const Sign turn = area_sign(c) == Sign::positive ? Sign::negative : Sign::positive; // the outer side
   for (std::size_t i = 0; i < c.size(); ++i)
     for (const Point_2& q : s)
       if (orientation(c[i], c[(i + 1) % c.size()], q) == turn) return false;
@@ -537,7 +530,7 @@ void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std:
   if (cutters.empty()) {
     region.unoccluded = true;
     loops2.push_back(s2);
-    if (sgn(signed_area_2x(s2)) < 0) std::reverse(loops2.back().begin(), loops2.back().end());
+    if (area_sign(s2) == Sign::negative) std::reverse(loops2.back().begin(), loops2.back().end());
   } else if (std::any_of(cutters.begin(), cutters.end(), [&](const std::vector<Point_2>& c) { return covers(c, s2); })) {
     // One (convex) cutter hides the whole source: nothing is left, no Boolean operation needed
   } else {

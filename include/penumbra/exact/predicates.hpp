@@ -18,7 +18,8 @@ inline Sign sign_of(const Rational& q) { return static_cast<Sign>(sgn(q) > 0 ? 1
 Sign orientation(const Point_3& a, const Point_3& b, const Point_3& c, const Point_3& d);
 
 /// Orientation of c relative to the directed line a->b in 2D: positive = left turn.
-/// Exact: degree 2. Degenerate: zero iff collinear.
+/// Exact: degree 2, filtered (interval arithmetic decides first; GMP only where it cannot).
+/// Degenerate: zero iff collinear.
 Sign orientation(const Point_2& a, const Point_2& b, const Point_2& c);
 
 /// Whether a, b, c lie on one line (including coincident points).
@@ -32,6 +33,8 @@ Vector_3 newell_normal(std::span<const Point_3> polygon);
 
 /// Twice the signed area of a 2D polygon (positive when counter-clockwise). Exact: degree 2.
 Rational signed_area_2x(std::span<const Point_2> polygon);
+/// Its sign, exact, filtered as orientation is.
+Sign area_sign(std::span<const Point_2> polygon);
 
 /// Relation of a point to a closed segment that it is known to be collinear with.
 enum class OnSegment { before, at_start, inside, at_end, after };
