@@ -97,19 +97,31 @@ Split split(Piece piece, const Line& l) {
   }
   if (!any_right) return {std::move(piece), std::nullopt};
   if (!any_left) return {std::nullopt, std::move(piece)};
+  // The crossings of the edges (i, i+1) whose ends lie strictly on either side, at
+  // t = f_i / (f_i - f_j), before any vertex is moved into a part
+  const std::size_t n = piece.size();
+  std::vector<std::optional<Vertex>> crossing(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t j = (i + 1) % n;
+    if (s[i] * s[j] >= 0) continue;
+    const Point_2 &p = piece[i].p, &q = piece[j].p;
+    Rational fi = l.value(p), fj = l.value(q);
+    Rational t = fi / (fi - fj);
+    crossing[i] = make_vertex({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)});
+  }
   Piece in, out;
-  for (std::size_t i = 0; i < piece.size(); ++i) {
-    std::size_t j = (i + 1) % piece.size();
-    if (s[i] >= 0) in.push_back(piece[i]);
-    if (s[i] <= 0) out.push_back(piece[i]);
-    if (s[i] * s[j] < 0) {
-      // The crossing of edge (i, j) with the line, at t = f_i / (f_i - f_j)
-      const Point_2 &p = piece[i].p, &q = piece[j].p;
-      Rational fi = l.value(p), fj = l.value(q);
-      Rational t = fi / (fi - fj);
-      Vertex x = make_vertex({p.x + t * (q.x - p.x), p.y + t * (q.y - p.y)});
-      in.push_back(x);
-      out.push_back(std::move(x));
+  in.reserve(n + 1);
+  out.reserve(n + 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s[i] > 0) in.push_back(std::move(piece[i]));
+    else if (s[i] < 0) out.push_back(std::move(piece[i]));
+    else {
+      in.push_back(piece[i]);
+      out.push_back(std::move(piece[i]));
+    }
+    if (crossing[i]) {
+      in.push_back(*crossing[i]);
+      out.push_back(std::move(*crossing[i]));
     }
   }
   return {std::move(in), std::move(out)};
@@ -117,8 +129,8 @@ Split split(Piece piece, const Line& l) {
 
 /// Append to `out` the closed pieces of `piece` outside the convex cutter.
 void subtract(Piece piece, const Piece& cutter, const Box& cutter_box, std::vector<Piece>& out) {
-  if (certainly_apart(piece, box_of(piece), cutter, cutter_box) ||
-      certainly_apart(cutter, cutter_box, piece, box_of(piece))) {
+  const Box piece_box = box_of(piece);
+  if (certainly_apart(piece, piece_box, cutter, cutter_box) || certainly_apart(cutter, cutter_box, piece, piece_box)) {
     out.push_back(std::move(piece));
     return;
   }
@@ -182,6 +194,9 @@ using Segment = std::pair<Point_2, Point_2>;
 /// The pieces' boundary as a 1-chain: edges met both ways cancel, collinear ones merge.
 std::vector<Segment> boundary_chain(const std::vector<Piece>& pieces) {
   std::vector<ChainEntry> entries;
+  std::size_t edges = 0;
+  for (const Piece& piece : pieces) edges += piece.size();
+  entries.reserve(2 * edges); // Rational's moves may throw: growth would copy every entry
   for (const Piece& piece : pieces)
     for (std::size_t i = 0; i < piece.size(); ++i) add_edge(piece[i].p, piece[(i + 1) % piece.size()].p, entries);
   std::sort(entries.begin(), entries.end(), entry_less);
@@ -218,36 +233,38 @@ std::vector<Segment> boundary_chain(const std::vector<Piece>& pieces) {
 /// The chain's segments cut at every input vertex lying strictly inside one: where the boundary
 /// runs straight on from one cutter's edge to another's, the vertex between them stays (what a
 /// Boolean operation on the same input keeps, and what tells a region edge's generator).
-std::vector<Segment> split_at_vertices(const std::vector<Segment>& segments, const std::vector<Vertex>& vertices) {
+std::vector<Segment> split_at_vertices(std::vector<Segment> segments, const std::vector<const Piece*>& inputs) {
   std::vector<Segment> out;
+  out.reserve(segments.size());
   std::vector<std::pair<Rational, const Point_2*>> inside;
-  for (const Segment& seg : segments) {
-    Vertex a = make_vertex(seg.first), b = make_vertex(seg.second);
+  for (Segment& seg : segments) {
+    Vertex a = make_vertex(std::move(seg.first)), b = make_vertex(std::move(seg.second));
     const Line l{a, b};
-    const Box box = box_of({a, b});
+    const Box box{std::min(a.x.lo, b.x.lo), std::min(a.y.lo, b.y.lo), std::max(a.x.hi, b.x.hi), std::max(a.y.hi, b.y.hi)};
     inside.clear();
-    for (const Vertex& v : vertices) {
-      if (v.x.hi < box.lo_x || box.hi_x < v.x.lo || v.y.hi < box.lo_y || box.hi_y < v.y.lo) continue;
-      if (l.sign(v) != 0 || v.p == a.p || v.p == b.p) continue;
-      // On the line: strictly between a and b along it
-      Rational t = (v.p.x - a.p.x) * (b.p.x - a.p.x) + (v.p.y - a.p.y) * (b.p.y - a.p.y);
-      Rational len = (b.p.x - a.p.x) * (b.p.x - a.p.x) + (b.p.y - a.p.y) * (b.p.y - a.p.y);
-      if (sgn(t) > 0 && t < len) inside.emplace_back(std::move(t), &v.p);
-    }
+    for (const Piece* input : inputs)
+      for (const Vertex& v : *input) {
+        if (v.x.hi < box.lo_x || box.hi_x < v.x.lo || v.y.hi < box.lo_y || box.hi_y < v.y.lo) continue;
+        if (l.sign(v) != 0 || v.p == a.p || v.p == b.p) continue;
+        // On the line: strictly between a and b along it
+        Rational t = (v.p.x - a.p.x) * (b.p.x - a.p.x) + (v.p.y - a.p.y) * (b.p.y - a.p.y);
+        Rational len = (b.p.x - a.p.x) * (b.p.x - a.p.x) + (b.p.y - a.p.y) * (b.p.y - a.p.y);
+        if (sgn(t) > 0 && t < len) inside.emplace_back(std::move(t), &v.p);
+      }
     if (inside.empty()) {
-      out.push_back(seg);
+      out.push_back({std::move(a.p), std::move(b.p)});
       continue;
     }
     std::sort(inside.begin(), inside.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     inside.erase(
         std::unique(inside.begin(), inside.end(), [](const auto& x, const auto& y) { return x.first == y.first; }),
         inside.end());
-    const Point_2* from = &seg.first;
+    const Point_2* from = &a.p;
     for (const auto& [t, p] : inside) {
       out.push_back({*from, *p});
       from = p;
     }
-    out.push_back({*from, seg.second});
+    out.push_back({*from, std::move(b.p)});
   }
   return out;
 }
@@ -312,25 +329,28 @@ std::vector<std::vector<Point_2>> walk_loops(const std::vector<Segment>& segment
 
 std::vector<std::vector<Point_2>> subtract_convex(const std::vector<std::vector<Point_2>>& source_pieces,
                                                   const std::vector<std::vector<Point_2>>& cutters) {
-  std::vector<Piece> pieces, next;
-  std::vector<Vertex> input; // every input vertex, where the boundary may run straight through one
+  std::vector<Piece> pieces, next, sources, kept;
   for (const std::vector<Point_2>& s : source_pieces)
-    if (std::optional<Piece> p = make_piece(s)) {
-      input.insert(input.end(), p->begin(), p->end());
-      pieces.push_back(std::move(*p));
-    }
+    if (std::optional<Piece> p = make_piece(s)) sources.push_back(std::move(*p));
+  pieces = sources;
+  kept.reserve(cutters.size());
   for (const std::vector<Point_2>& c : cutters) {
     if (pieces.empty()) break;
     std::optional<Piece> cutter = make_piece(c);
     if (!cutter) continue;
-    input.insert(input.end(), cutter->begin(), cutter->end());
-    Box cutter_box = box_of(*cutter);
+    kept.push_back(std::move(*cutter));
+    const Piece& k = kept.back();
+    const Box cutter_box = box_of(k);
     next.clear();
-    for (Piece& p : pieces) subtract(std::move(p), *cutter, cutter_box, next);
+    for (Piece& p : pieces) subtract(std::move(p), k, cutter_box, next);
     std::swap(pieces, next);
   }
   if (pieces.empty()) return {};
-  return walk_loops(split_at_vertices(boundary_chain(pieces), input));
+  // Every input vertex, where the boundary may run straight through one
+  std::vector<const Piece*> inputs;
+  for (const std::vector<Piece>* list : {&sources, &kept})
+    for (const Piece& p : *list) inputs.push_back(&p);
+  return walk_loops(split_at_vertices(boundary_chain(pieces), inputs));
 }
 
 } // namespace penumbra::internal

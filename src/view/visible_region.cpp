@@ -297,8 +297,17 @@ struct Pyramid {
   Point_2 project(const Point_3& x) const { return project(x, source_side.value(x)); }
   /// The same with δ(X) known.
   Point_2 project(const Point_3& x, const Rational& delta) const {
+    // Only the two coordinates the frame keeps (point.hpp's project: (y,z), (z,x) or (x,y))
     Rational t = h / (h - delta);
-    return frame.to_2d(p + t * (x - p));
+    auto along = [&](const Rational& pc, const Rational& xc) { return Rational(pc + t * (xc - pc)); };
+    Point_2 q;
+    switch (frame.axis) {
+    case 0: q = {along(p.y, x.y), along(p.z, x.z)}; break;
+    case 1: q = {along(p.z, x.z), along(p.x, x.x)}; break;
+    default: q = {along(p.x, x.x), along(p.y, x.y)}; break;
+    }
+    if (frame.flip) std::swap(q.x, q.y);
+    return q;
   }
   bool contains(const Point_3& v) const {
     return std::all_of(planes.begin(), planes.end(), [&](const HalfSpace& hs) { return sgn(hs.value(v)) >= 0; });
