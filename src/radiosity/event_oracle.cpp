@@ -1,12 +1,14 @@
 #include "penumbra/radiosity/internal/event_oracle.hpp"
 
 #include "penumbra/exact/predicates.hpp"
+#include "penumbra/parallel.hpp"
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/skeleton/skeleton.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
 
 namespace penumbra::internal {
 
@@ -89,8 +91,8 @@ void for_each_piece_inside(const OracleEvent& e, const std::array<Point_2, 3>& t
 
 EventOracle::EventOracle(const Scene& scene, Skeleton& skeleton, const ExactViewer& viewer,
                          std::vector<std::pair<int, bool>> frames)
-    : m_scene(scene), m_skeleton(skeleton), m_frames(std::move(frames)),
-      m_finder(std::make_unique<EventFinder>(skeleton.events(viewer))) {
+    : m_scene(scene), m_skeleton(skeleton), m_viewer(viewer), m_frames(std::move(frames)) {
+  m_finders.push_back(std::make_unique<EventFinder>(skeleton.events(viewer)));
   for (const Polygon& p : scene.polygons) {
     std::vector<Vec3> pts;
     for (const Point_3& q : scene.points_of(p)) pts.push_back(to_vec(q));
@@ -101,23 +103,65 @@ EventOracle::EventOracle(const Scene& scene, Skeleton& skeleton, const ExactView
 EventOracle::~EventOracle() = default;
 
 const std::vector<OracleEvent>& EventOracle::events(int source, int receiver) {
-  auto [it, fresh] = m_cache.try_emplace({source, receiver});
-  if (!fresh) return it->second;
-  try {
-    // The ranking needs the curves and their generators, not the kinds (an exact view a piece)
-    ReceiverEvents found = m_finder->between(source, receiver, 1e-6 * polygon_diameter(m_scene, receiver), false);
-    for (const ReceiverEvent& e : found.events) {
-      OracleEvent o = convert(e, receiver);
-      if (o.blocker_polygons.empty() || o.path.size() < 2) continue;
-      o.source = source;
-      o.index = it->second.size();
-      it->second.push_back(std::move(o));
-    }
-  } catch (...) {
-    m_cache.erase(it);
-    throw;
-  }
+  if (auto failed = m_failed.find({source, receiver}); failed != m_failed.end()) throw std::runtime_error(failed->second);
+  auto it = m_cache.find({source, receiver});
+  if (it == m_cache.end()) it = m_cache.emplace(std::pair{source, receiver}, find(*m_finders.front(), source, receiver)).first;
   return it->second;
+}
+
+void EventOracle::prefetch(std::vector<std::pair<int, int>> pairs, unsigned threads) {
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  std::erase_if(pairs, [&](const std::pair<int, int>& p) { return m_cache.count(p) > 0 || m_failed.count(p) > 0; });
+  if (pairs.empty()) return;
+  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(pairs.size())));
+  while (m_finders.size() < threads) m_finders.push_back(std::make_unique<EventFinder>(m_skeleton.events(m_viewer)));
+  std::vector<std::vector<OracleEvent>> found(pairs.size());
+  std::vector<std::optional<std::string>> error(pairs.size());
+  parallel_for(pairs.size(), threads, [&](std::size_t i, unsigned worker) {
+    try {
+      found[i] = find(*m_finders[worker], pairs[i].first, pairs[i].second);
+    } catch (const std::exception& e) {
+      error[i] = e.what();
+    }
+  });
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    if (error[i]) m_failed.emplace(pairs[i], *error[i]);
+    else m_cache.emplace(pairs[i], std::move(found[i]));
+  }
+}
+
+std::vector<OracleEvent> EventOracle::find(EventFinder& finder, int source, int receiver) const {
+  // The ranking needs the curves and their generators, not the kinds (an exact view a piece)
+  std::vector<OracleEvent> out;
+  ReceiverEvents found = finder.between(source, receiver, 1e-6 * polygon_diameter(m_scene, receiver), false);
+  out.reserve(found.events.size()); // Rational's moves may throw: growth would copy
+  for (const ReceiverEvent& e : found.events) {
+    OracleEvent o = convert(e, receiver);
+    if (o.blocker_polygons.empty() || o.path.size() < 2) continue;
+    o.source = source;
+    out.push_back(std::move(o));
+  }
+  // The finder's order and a path's direction depend on what its caches hold from earlier pairs:
+  // each path from its smaller end, the events sorted by generators, path and blockers, so that a
+  // pair's events (and the ranking's ties) are the same whichever finder found them
+  for (OracleEvent& o : out)
+    if (compare_xy(o.path.front(), o.path.back()) > 0) {
+      std::reverse(o.path.begin(), o.path.end());
+      std::swap(o.ends[0], o.ends[1]);
+    }
+  auto path_less = [](const std::vector<Point_2>& a, const std::vector<Point_2>& b) {
+    return std::lexicographical_compare(a.begin(), a.end(), b.begin(), b.end(),
+                                        [](const Point_2& p, const Point_2& q) { return compare_xy(p, q) < 0; });
+  };
+  std::sort(out.begin(), out.end(), [&](const OracleEvent& a, const OracleEvent& b) {
+    if (a.provenance.generators != b.provenance.generators) return a.provenance.generators < b.provenance.generators;
+    if (path_less(a.path, b.path)) return true;
+    if (path_less(b.path, a.path)) return false;
+    return a.blocker_polygons < b.blocker_polygons;
+  });
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].index = i;
+  return out;
 }
 
 OracleEvent EventOracle::convert(const ReceiverEvent& e, int receiver) const {

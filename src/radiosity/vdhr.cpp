@@ -936,16 +936,20 @@ private:
 
   /// The events of the link's polygon pair, or nullptr where the event finder failed on them
   /// (counted; the link then falls back to refining wherever something may block).
-  const std::vector<internal::OracleEvent>* pair_events(const Link& l) {
+  internal::EventOracle& event_oracle() {
     if (!m_events) {
       std::vector<std::pair<int, bool>> frames;
       for (const PolygonMesh& m : m_meshes) frames.emplace_back(m.axis, m.flip);
       m_events = std::make_unique<internal::EventOracle>(m_scene, *m_skeleton, m_viewer, std::move(frames));
     }
+    return *m_events;
+  }
+
+  const std::vector<internal::OracleEvent>* pair_events(const Link& l) {
     if (m_event_failures.count({l.source, l.receiver})) return nullptr;
     auto t0 = Clock::now();
     try {
-      const std::vector<internal::OracleEvent>& e = m_events->events(l.source, l.receiver);
+      const std::vector<internal::OracleEvent>& e = event_oracle().events(l.source, l.receiver);
       m_seconds_events += std::chrono::duration<double>(Clock::now() - t0).count();
       return &e;
     } catch (const std::exception&) {
@@ -1007,13 +1011,21 @@ private:
   /// its linear interpolation; the visibility oracle refines a link crossed by an event whose
   /// shadow would be visible (`events` gets them, for the discontinuities); a subdivided source
   /// whose radiosity varies visibly is refined.
+  /// Whether the oracle looks further at a link: its receiver can still take light, and the
+  /// disk-disk estimate of its transfer is visible (or the elements are too near for it).
+  bool worth_a_look(Link& l) {
+    const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
+    if (saturated(rec)) return false;
+    const LinkMeasures& g = measures(l);
+    return g.near || visible(rec.rho, m_meshes[static_cast<std::size_t>(l.source)].b_of(l.s), g.disk) >= m_o.eps;
+  }
+
   Split oracle(Link& l, std::vector<RankedEvent>& events) {
     const PolygonMesh& rec = m_meshes[static_cast<std::size_t>(l.receiver)];
     const PolygonMesh& src = m_meshes[static_cast<std::size_t>(l.source)];
-    if (saturated(rec)) return Split::none;
+    if (!worth_a_look(l)) return Split::none;
     Rgb bs = src.b_of(l.s);
     LinkMeasures& g = measures(l);
-    if (!g.near && visible(rec.rho, bs, g.disk) < m_o.eps) return Split::none;
     if (g.can_split_r) {
       // The events first, whatever else asks for the split: a node cut for any reason is cut
       // along the visible events that cross it
@@ -1074,9 +1086,22 @@ private:
   /// replaced. Subdivision is regular (at the edge midpoints) in the first two iterations; from
   /// the third, a node crossed by visible events is cut along them (sec. 6.2), unless
   /// discontinuities are off. Returns the links refined.
+  /// The events of every polygon pair whose links the oracle will read them for this iteration,
+  /// found on the threads ahead of the oracle's serial pass (the same events, whatever the count).
+  void prefetch_events() {
+    auto t0 = Clock::now();
+    std::vector<std::pair<int, int>> pairs;
+    for (Link& l : m_links)
+      if (l.alive && !l.blockers.empty() && worth_a_look(l) && measures(l).can_split_r) pairs.emplace_back(l.source, l.receiver);
+    if (pairs.empty()) return;
+    event_oracle().prefetch(std::move(pairs), static_cast<unsigned>(m_o.threads));
+    m_seconds_events += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+
   std::uint64_t refine(int iteration) {
     std::vector<std::pair<int, Split>> decisions;
     std::map<std::pair<int, NodeId>, std::vector<RankedEvent>> cuts; // (receiver, node) -> events
+    prefetch_events();
     for (std::size_t l = 0; l < m_links.size(); ++l) {
       if (!m_links[l].alive) continue;
       std::vector<RankedEvent> events;

@@ -3,6 +3,9 @@
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/radiosity/internal/event_oracle.hpp"
 #include "penumbra/radiosity/vdhr.hpp"
+#include "penumbra/scene/load.hpp"
+#include "penumbra/skeleton/skeleton.hpp"
+#include "penumbra/view/visible_region.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -250,4 +253,58 @@ TEST_CASE("event oracle: the shadow factor follows the paper's estimates", "[rad
   // A blocker touching the end point hides the whole source, sharply
   e.blocker_parts = {{Vec3{0, 0, 0}, Vec3{1, 0, 0}}};
   CHECK(internal::shadow_factor(e, source, 1.0, 1.0) == 1.0);
+}
+
+TEST_CASE("event oracle: a pair's events are the same whichever finder found them, in whatever order",
+          "[radiosity][discontinuities][threads]") {
+  // The event finder keeps the arcs it traced for later pairs, and what it holds changes the
+  // order it reports a pair's events in and the direction of their paths; the oracle puts them
+  // in a canonical order, so that the ranking's ties, and the mesh, do not depend on which pairs
+  // came before (prefetch spreads the pairs over a finder per thread)
+  Scene s = load_scene_file(std::string(PENUMBRA_SOURCE_DIR) + "/scenes/cornell_box.obj").scene.value();
+  ExactViewer viewer(s);
+  Skeleton skeleton(s);
+  std::vector<std::pair<int, bool>> frames;
+  for (const Polygon& p : s.polygons) {
+    int axis = dominant_axis(p.normal);
+    frames.emplace_back(axis, sgn(axis == 0 ? p.normal.x : axis == 1 ? p.normal.y : p.normal.z) < 0);
+  }
+  // The pairs into the floor and the two blocks' tops, in two orders
+  std::vector<std::pair<int, int>> pairs;
+  const int np = static_cast<int>(s.polygons.size());
+  for (int r = 0; r < np; ++r) {
+    if (sgn(s.polygons[static_cast<std::size_t>(r)].normal.y) <= 0) continue; // facing up: floor, block tops
+    for (int src = 0; src < np; ++src)
+      if (src != r && (!test::sanitized_build || src % 3 == 0)) pairs.emplace_back(src, r);
+  }
+  REQUIRE(pairs.size() > 20);
+  internal::EventOracle forward(s, skeleton, viewer, frames), backward(s, skeleton, viewer, frames),
+      threaded(s, skeleton, viewer, frames);
+  threaded.prefetch(pairs, 2);
+  int compared = 0, events = 0;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto [src, r] = pairs[k];
+    const auto [bsrc, br] = pairs[pairs.size() - 1 - k];
+    backward.events(bsrc, br);
+    const std::vector<internal::OracleEvent>& a = forward.events(src, r);
+    const std::vector<internal::OracleEvent>& c = threaded.events(src, r);
+    REQUIRE(a.size() == c.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      CHECK(a[i].path == c[i].path);
+      CHECK(a[i].provenance == c[i].provenance);
+      CHECK(a[i].blocker_polygons == c[i].blocker_polygons);
+      CHECK(a[i].index == i);
+      CHECK(!(compare_xy(a[i].path.front(), a[i].path.back()) > 0));
+    }
+    ++compared;
+    events += static_cast<int>(a.size());
+  }
+  for (const auto& [src, r] : pairs) {
+    const std::vector<internal::OracleEvent>& a = forward.events(src, r);
+    const std::vector<internal::OracleEvent>& b = backward.events(src, r);
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) CHECK((a[i].path == b[i].path && a[i].provenance == b[i].provenance));
+  }
+  CHECK(compared == static_cast<int>(pairs.size()));
+  CHECK(events > 50);
 }

@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <span>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -69,17 +70,27 @@ public:
   /// Exact; cost on first request: EventFinder::between without the kinds.
   const std::vector<OracleEvent>& events(int source, int receiver);
 
+  /// Find the events of every listed (source, receiver) pair not known yet, on `threads` threads,
+  /// each with an event finder of its own. The events are those events() finds for the pair alone,
+  /// whatever the thread count; a pair the finder fails on is remembered, and events() throws its
+  /// error for it.
+  void prefetch(std::vector<std::pair<int, int>> pairs, unsigned threads);
+
   std::size_t pairs() const { return m_cache.size(); }
 
 private:
   OracleEvent convert(const ReceiverEvent& e, int receiver) const;
+  /// The pair's events, found by `finder` (EventFinder::between without the kinds).
+  std::vector<OracleEvent> find(EventFinder& finder, int source, int receiver) const;
 
   const Scene& m_scene;
   Skeleton& m_skeleton;
+  const ExactViewer& m_viewer;
   std::vector<std::pair<int, bool>> m_frames;
-  std::unique_ptr<EventFinder> m_finder;
-  std::vector<double> m_diameters; ///< per polygon
+  std::vector<std::unique_ptr<EventFinder>> m_finders; ///< the first for events(); one per thread for prefetch()
+  std::vector<double> m_diameters;                     ///< per polygon
   std::map<std::pair<int, int>, std::vector<OracleEvent>> m_cache;
+  std::map<std::pair<int, int>, std::string> m_failed; ///< pairs prefetch() could not classify, with the error
 };
 
 /// Whether the event's curve has a point in the open triangle (exact).
