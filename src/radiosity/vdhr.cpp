@@ -1098,6 +1098,57 @@ private:
     m_seconds_events += std::chrono::duration<double>(Clock::now() - t0).count();
   }
 
+  /// Replace each refined link by links to the children of the node split: their blocker lists,
+  /// each from the parent's complete list, on the threads; then, in decision order, each parent
+  /// killed and its children linked, as one add_link after another would (a child link already
+  /// there, perhaps the parent of a later decision, is kept and not doubled).
+  void move_links_to_children(const std::vector<std::pair<int, Split>>& decisions) {
+    struct ChildLink {
+      int receiver = 0, source = 0;
+      NodeId r = 0, s = 0;
+      std::vector<int> blockers;
+    };
+    struct Move {
+      int link = 0;
+      Split split = Split::none;
+      std::size_t first = 0, end = 0; ///< its children in `children`
+    };
+    std::vector<ChildLink> children;
+    std::vector<Move> moves;
+    for (const auto& [l, s] : decisions) {
+      const Link& link = m_links[static_cast<std::size_t>(l)];
+      if (!link.alive) continue;
+      const HierarchicalTriangulation& rh = m_meshes[static_cast<std::size_t>(link.receiver)].h;
+      const HierarchicalTriangulation& sh = m_meshes[static_cast<std::size_t>(link.source)].h;
+      if (!rh.is_alive(link.r) || !sh.is_alive(link.s)) continue; // re-homed below
+      std::vector<NodeId> kids = s == Split::receiver ? rh.children(link.r) : sh.children(link.s);
+      if (kids.empty()) continue;
+      moves.push_back({l, s, children.size(), children.size() + kids.size()});
+      for (NodeId k : kids)
+        children.push_back(s == Split::receiver ? ChildLink{link.receiver, link.source, k, link.s, {}}
+                                                : ChildLink{link.receiver, link.source, link.r, k, {}});
+    }
+    auto t0 = Clock::now();
+    parallel_for(moves.size(), static_cast<unsigned>(m_o.threads), [&](std::size_t i, unsigned) {
+      const std::vector<int>& parent = m_links[static_cast<std::size_t>(moves[i].link)].blockers;
+      if (parent.empty()) return;
+      for (std::size_t k = moves[i].first; k < moves[i].end; ++k) {
+        ChildLink& c = children[k];
+        c.blockers = m_shafts.blocker_list(element(m_meshes[static_cast<std::size_t>(c.receiver)], c.r),
+                                           element(m_meshes[static_cast<std::size_t>(c.source)], c.s), parent);
+      }
+    });
+    m_seconds_lists += std::chrono::duration<double>(Clock::now() - t0).count();
+    for (const Move& m : moves) {
+      kill(m.link);
+      ++(m.split == Split::receiver ? m_stats.receiver_refinements : m_stats.source_refinements);
+      for (std::size_t k = m.first; k < m.end; ++k) {
+        ChildLink& c = children[k];
+        add_listed_link(c.receiver, c.r, c.source, c.s, std::move(c.blockers));
+      }
+    }
+  }
+
   std::uint64_t refine(int iteration) {
     std::vector<std::pair<int, Split>> decisions;
     std::map<std::pair<int, NodeId>, std::vector<RankedEvent>> cuts; // (receiver, node) -> events
@@ -1133,22 +1184,7 @@ private:
       }
       add_new_vertices(m);
     }
-    // Move the refined links to the children
-    for (const auto& [l, s] : decisions) {
-      Link link = m_links[static_cast<std::size_t>(l)];
-      if (!link.alive) continue;
-      const HierarchicalTriangulation& rh = m_meshes[static_cast<std::size_t>(link.receiver)].h;
-      const HierarchicalTriangulation& sh = m_meshes[static_cast<std::size_t>(link.source)].h;
-      if (!rh.is_alive(link.r) || !sh.is_alive(link.s)) continue; // re-homed below
-      std::vector<NodeId> kids = s == Split::receiver ? rh.children(link.r) : sh.children(link.s);
-      if (kids.empty()) continue;
-      kill(l);
-      ++(s == Split::receiver ? m_stats.receiver_refinements : m_stats.source_refinements);
-      for (NodeId k : kids) {
-        if (s == Split::receiver) add_link(link.receiver, k, link.source, link.s, &link.blockers);
-        else add_link(link.receiver, link.r, link.source, k, &link.blockers);
-      }
-    }
+    move_links_to_children(decisions);
     rehome_dead_links();
     pull_all(); // the new nodes' radiosity, from their vertices' interpolated values
     return decisions.size();
