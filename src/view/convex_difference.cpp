@@ -302,7 +302,7 @@ std::vector<std::vector<Point_2>> walk_loops(const std::vector<Segment>& segment
     std::size_t at = seed;
     while (!used[at]) {
       used[at] = true;
-      const auto& [a, b] = segments[at];
+      const Point_2 &a = segments[at].first, &b = segments[at].second;
       loop.push_back(a);
       // The segments leaving b: take the first counter-clockwise from the way back, across the
       // outside (around a vertex of a regularized boundary, arriving and leaving edges alternate)

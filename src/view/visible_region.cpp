@@ -160,6 +160,7 @@ struct PreparedPolygon {
   std::vector<Point_3> points;
   std::vector<IntervalVector_3> approx; ///< the points' enclosures, for the pyramid filter
   std::vector<std::array<int, 3>> triangles;
+  bool convex = false; ///< every turn to one side or straight: projected whole, one convex cutter
 };
 
 /// A blocker's projected features, for tagging region vertices.
@@ -214,6 +215,13 @@ ExactViewer::ExactViewer(const Scene& scene, ViewConstruction construction) : m_
     std::optional<std::vector<std::array<int, 3>>> tris = internal::ear_clip(flat);
     if (!tris) throw std::logic_error("ExactViewer: a scene polygon could not be triangulated (not simple)");
     prepared.triangles = std::move(*tris);
+    int turn = 0;
+    prepared.convex = true;
+    for (std::size_t i = 0; i < flat.size() && prepared.convex; ++i) {
+      int o = static_cast<int>(orientation(flat[i], flat[(i + 1) % flat.size()], flat[(i + 2) % flat.size()]));
+      if (o != 0 && turn != 0 && o != turn) prepared.convex = false;
+      if (o != 0) turn = o;
+    }
     for (const Point_3& p : prepared.points) prepared.approx.push_back(to_interval(p));
     boxes.push_back(internal::Box3::around(prepared.points));
     m_impl->polygons.push_back(std::move(prepared));
@@ -326,16 +334,27 @@ bool interiors_overlap(const std::vector<Point_2>& a, const std::vector<Point_2>
   return !separates(a, b) && !separates(b, a);
 }
 
-/// Project polygon b's triangles whole and keep those whose projection overlaps the source's hull:
+/// Project polygon b whole and keep, as cutters, its projection if b is convex, else its
+/// triangles' projections, where they overlap the source's hull:
 /// valid when every vertex lies strictly between p's plane parallel to the source and the source's
 /// plane or on the latter (0 <= δ < h), where the central projection from p maps the polygon's plane
 /// onto the source's one to one, segments to segments; clipping to the pyramid then commutes with
 /// projecting (the pyramid's sides project onto the hull's edge lines), and the subtraction only
-/// reads the cutters inside the source. The cutters are the clipped ones extended beyond the hull.
+/// reads the cutters inside the source. The cutters are the clipped ones extended beyond the hull
+/// (and, for a convex polygon, joined).
 bool project_whole(const Pyramid& pyr, const PreparedPolygon& prep, const std::vector<Rational>& delta,
                    std::vector<std::vector<Point_2>>& cutters, std::vector<Point_2>& projected) {
   projected.clear();
   for (std::size_t i = 0; i < prep.points.size(); ++i) projected.push_back(pyr.project(prep.points[i], delta[i]));
+  if (prep.convex) {
+    // The projection of a convex polygon, in the slab, is convex: one cutter, the union of its
+    // triangles' (the same region, one subtraction instead of one per triangle)
+    std::vector<Point_2> whole = projected;
+    if (area_sign(whole) == Sign::negative) std::reverse(whole.begin(), whole.end());
+    if (!interiors_overlap(whole, pyr.hull2)) return false;
+    cutters.push_back(std::move(whole));
+    return true;
+  }
   std::size_t before = cutters.size();
   for (const std::array<int, 3>& t : prep.triangles) {
     std::vector<Point_2> tri{projected[static_cast<std::size_t>(t[0])], projected[static_cast<std::size_t>(t[1])],
