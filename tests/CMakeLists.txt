@@ -30,6 +30,7 @@ add_executable(penumbra_tests
   view/test_convex_difference.cpp
   view/test_double_view.cpp
   view/test_view_update.cpp
+  view/test_shaft.cpp
   view/test_limit_region.cpp
   cli/test_cli.cpp
   cli/test_ff.cpp

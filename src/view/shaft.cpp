@@ -1,5 +1,6 @@
 #include "penumbra/view/shaft.hpp"
 
+#include "penumbra/exact/bounded.hpp"
 #include "penumbra/exact/interval.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/internal/polygon_split.hpp"
@@ -14,25 +15,74 @@ namespace penumbra {
 
 namespace {
 
-/// A candidate separating axis of a hull and a blocker, with the hull's projection onto it. Only
-/// its enclosure is formed up front; the exact vector, only where the filter cannot decide.
-struct Axis {
-  enum class Kind { hull_triple, blocker_normal, edge_pair } kind = Kind::hull_triple;
-  std::size_t i = 0, j = 0, k = 0; ///< hull points i, j (and k), or blocker edge k
-  IntervalVector_3 approx;
-  Interval hull_lo, hull_hi; ///< enclosures of min and max of the hull's points along the axis
-  bool usable = true;        ///< false: the axis is certainly zero (parallel generators)
+using Vec3d = std::array<double, 3>;
+
+/// Nonzero doubles in [2^-300, 2^300]: the filter's products of degree 3 neither underflow to a
+/// magnitude its absolute bound misses nor overflow (exact/bounded.hpp).
+bool tame(double x) { return x == 0 || (std::fabs(x) >= 0x1p-300 && std::fabs(x) <= 0x1p300); }
+
+/// Within one unit in the last place of q (GMP truncates toward zero); `all_tame` cleared when
+/// the double is outside the filter's range.
+double approx(const Rational& q, bool& all_tame) {
+  double x = q.get_d();
+  all_tame &= tame(x);
+  return x;
+}
+Vec3d approx(const Point_3& p, bool& all_tame) { return {approx(p.x, all_tame), approx(p.y, all_tame), approx(p.z, all_tame)}; }
+Vec3d approx(const Vector_3& v, bool& all_tame) { return {approx(v.x, all_tame), approx(v.y, all_tame), approx(v.z, all_tame)}; }
+
+/// Bit k set: coordinate k of v is exactly zero.
+unsigned zero_mask(const Vector_3& v) { return (sgn(v.x) == 0 ? 1u : 0u) | (sgn(v.y) == 0 ? 2u : 0u) | (sgn(v.z) == 0 ? 4u : 0u); }
+
+/// Whether the cross product of two vectors with these zero masks is zero by their zeros alone
+/// (parallel to one coordinate axis, or both in one coordinate plane's normal direction...).
+bool cross_structurally_zero(unsigned a, unsigned b) {
+  auto zero = [](unsigned m, int k) { return (m >> k) & 1u; };
+  // component i of a x b is a_j b_k - a_k b_j, (i, j, k) cyclic
+  for (int i = 0; i < 3; ++i) {
+    int j = (i + 1) % 3, k = (i + 2) % 3;
+    if (!((zero(a, j) || zero(b, k)) && (zero(a, k) || zero(b, j)))) return false;
+  }
+  return true;
+}
+
+Bounded in(double x) { return Bounded::input(x); }
+
+/// n·(x - o), with its bound.
+Bounded plane_value(const Vec3d& n, const Vec3d& x, const Vec3d& o) {
+  return in(n[0]) * (in(x[0]) - in(o[0])) + in(n[1]) * (in(x[1]) - in(o[1])) + in(n[2]) * (in(x[2]) - in(o[2]));
+}
+
+struct BoundedVector {
+  Bounded x, y, z;
+};
+BoundedVector cross(const Vec3d& a, const Vec3d& b) {
+  return {in(a[1]) * in(b[2]) - in(a[2]) * in(b[1]), in(a[2]) * in(b[0]) - in(a[0]) * in(b[2]),
+          in(a[0]) * in(b[1]) - in(a[1]) * in(b[0])};
+}
+Bounded dot(const BoundedVector& d, const Vec3d& p) { return d.x * in(p[0]) + d.y * in(p[1]) + d.z * in(p[2]); }
+
+/// What a set of bounded values says of their exact values: each lies in [v - e, v + e], so every
+/// exact value is at least lo_min and at most hi_max, the largest at least lo_max and the smallest
+/// at most hi_min.
+struct Spread {
+  double lo_min = HUGE_VAL, lo_max = -HUGE_VAL, hi_min = HUGE_VAL, hi_max = -HUGE_VAL;
+  void add(const Bounded& v) {
+    double e = error(v), lo = v.v - e, hi = v.v + e;
+    lo_min = std::min(lo_min, lo);
+    lo_max = std::max(lo_max, lo);
+    hi_min = std::min(hi_min, hi);
+    hi_max = std::max(hi_max, hi);
+  }
 };
 
-/// min and max of the interval projections of points onto d: enclosures of the exact min and max.
-std::pair<Interval, Interval> project_range(const IntervalVector_3& d, std::span<const IntervalVector_3> pts) {
-  Interval lo = dot(d, pts[0]), hi = lo;
-  for (const IntervalVector_3& p : pts.subspan(1)) {
-    Interval v = dot(d, p);
-    lo = {std::min(lo.lo, v.lo), std::min(lo.hi, v.hi)};
-    hi = {std::max(hi.lo, v.lo), std::max(hi.hi, v.hi)};
-  }
-  return {lo, hi};
+/// The filter's verdict on one axis from the spreads of the hull's and the blocker's projections:
+/// +1 certainly separates (one set's exact max at most the other's exact min), -1 certainly does
+/// not (each set has a value strictly beyond some value of the other), 0 undecided.
+int verdict(const Spread& h, const Spread& b) {
+  if (b.hi_max <= h.lo_min || h.hi_max <= b.lo_min) return 1;
+  if (h.hi_min < b.lo_max && b.hi_min < h.lo_max) return -1;
+  return 0;
 }
 
 /// Whether the axis d weakly separates the point sets (one's max at most the other's min). Exact.
@@ -54,18 +104,39 @@ bool separates(const Vector_3& d, std::span<const Point_3> h, std::span<const Po
   return b_max <= h_min || h_max <= b_min;
 }
 
-/// The filter's verdict on one axis: +1 certainly separates, -1 certainly does not (the two ranges
-/// overlap strictly), 0 undecided.
-int filter_axis(const IntervalVector_3& d, const Interval& h_lo, const Interval& h_hi,
-                std::span<const IntervalVector_3> blocker) {
-  auto [b_lo, b_hi] = project_range(d, blocker);
-  if (b_hi.hi <= h_lo.lo || h_hi.hi <= b_lo.lo) return 1;
-  if (b_hi.lo > h_lo.hi && h_hi.lo > b_lo.hi) return -1;
-  return 0;
-}
+/// A convex blocker polygon (a scene polygon, or a triangle of a non-convex one) prepared once for
+/// every shaft it is tested against: exact points, edges and plane normal, their doubles, its box.
+struct Shape {
+  std::vector<Point_3> points;
+  std::vector<Vector_3> edges; ///< points[k + 1] - points[k], cyclically
+  std::vector<unsigned> edge_zeros;
+  Vector_3 normal; ///< Newell's; zero for a shape without area
+  std::vector<Vec3d> p, e;
+  Vec3d n{};
+  Vec3d lo{}, hi{}; ///< a box enclosing the exact points
+  bool tame = true;
 
-/// The hull of two polygons with the axes that depend on it alone (its point triples' normals),
-/// built once for every blocker tested against it.
+  explicit Shape(std::span<const Point_3> pts) : points(pts.begin(), pts.end()), normal(newell_normal(pts)) {
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      edges.push_back(points[(k + 1) % points.size()] - points[k]);
+      edge_zeros.push_back(zero_mask(edges.back()));
+      e.push_back(approx(edges.back(), tame));
+      Interval x = to_interval(points[k].x), y = to_interval(points[k].y), z = to_interval(points[k].z);
+      Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = k == 0 ? l[a] : std::min(lo[a], l[a]);
+        hi[a] = k == 0 ? h[a] : std::max(hi[a], h[a]);
+      }
+      p.push_back(approx(points[k], tame));
+    }
+    n = approx(normal, tame);
+  }
+};
+
+/// The convex hull of two elements, as its facets and edges, built once for every blocker tested
+/// against it. A convex polygon meets the hull's interior unless some plane weakly separates them,
+/// and then one does that is a facet's plane, the polygon's plane, or parallel to an edge of each
+/// (the facets of the Minkowski difference of two convex polytopes), so these axes decide.
 class Hull {
 public:
   Hull(std::span<const Point_3> a, std::span<const Point_3> b) {
@@ -73,96 +144,202 @@ public:
     m_points.insert(m_points.end(), b.begin(), b.end());
     std::sort(m_points.begin(), m_points.end(), LessXYZ{});
     m_points.erase(std::unique(m_points.begin(), m_points.end()), m_points.end());
-    for (const Point_3& p : m_points) m_approx.push_back(to_interval(p));
-    m_full = m_points.size() >= 4 && is_full();
-    if (!m_full) return;
-    const std::vector<Point_3>& h = m_points;
-    for (std::size_t i = 0; i < h.size(); ++i)
-      for (std::size_t j = i + 1; j < h.size(); ++j)
-        for (std::size_t k = j + 1; k < h.size(); ++k)
-          m_axes.push_back(axis({.kind = Axis::Kind::hull_triple, .i = i, .j = j, .k = k}, cross(m_approx[j] - m_approx[i], m_approx[k] - m_approx[i])));
+    for (const Point_3& p : m_points) {
+      m_p.push_back(approx(p, m_tame));
+      Interval x = to_interval(p.x), y = to_interval(p.y), z = to_interval(p.z);
+      Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
+      for (int k = 0; k < 3; ++k) {
+        m_lo[k] = m_p.size() == 1 ? l[k] : std::min(m_lo[k], l[k]);
+        m_hi[k] = m_p.size() == 1 ? h[k] : std::max(m_hi[k], h[k]);
+      }
+    }
+    if (m_points.size() < 4) return;
+    find_facets();
+    m_full = !m_facets.empty();
+    if (m_full) find_edges();
   }
 
-  /// Whether the closed convex polygon `blocker` meets the hull's interior: no separating axis
-  /// among the hull's triple normals, the blocker's normal and the hull's point pairs crossed with
-  /// the blocker's edges. Each axis is decided by the filter first, exactly only where it cannot.
-  bool meets_interior(std::span<const Point_3> blocker) const {
-    if (!m_full || blocker.size() < 3) return false;
-    std::vector<IntervalVector_3> bq;
-    for (const Point_3& p : blocker) bq.push_back(to_interval(p));
-    std::vector<Axis> undecided;
-    auto decide = [&](const Axis& x) {
-      if (!x.usable) return false; // a zero axis separates nothing
-      int f = filter_axis(x.approx, x.hull_lo, x.hull_hi, bq);
-      if (f == 0) undecided.push_back(x);
-      return f > 0;
-    };
-    // The blocker's normal (newell_normal's sum, in intervals)
-    IntervalVector_3 nb{Interval::point(0), Interval::point(0), Interval::point(0)};
-    for (std::size_t i = 1; i + 1 < bq.size(); ++i) nb = nb + cross(bq[i] - bq[0], bq[i + 1] - bq[0]);
-    if (decide(axis({.kind = Axis::Kind::blocker_normal}, nb))) return false;
-    for (const Axis& x : m_axes)
-      if (decide(x)) return false;
-    const std::vector<Point_3>& h = m_points;
-    for (std::size_t i = 0; i < h.size(); ++i)
-      for (std::size_t j = i + 1; j < h.size(); ++j)
-        for (std::size_t k = 0; k < blocker.size(); ++k) {
-          std::size_t k1 = (k + 1) % blocker.size();
-          if (decide(axis({.kind = Axis::Kind::edge_pair, .i = i, .j = j, .k = k}, cross(m_approx[j] - m_approx[i], bq[k1] - bq[k])))) return false;
+  /// Whether the closed convex polygon s meets the hull's interior. Each axis is decided by the
+  /// filter first (exact/bounded.hpp), exactly only where it cannot.
+  bool meets_interior(const Shape& s) const {
+    if (!m_full || s.points.size() < 3) return false;
+    for (int k = 0; k < 3; ++k)
+      if (s.hi[k] <= m_lo[k] || m_hi[k] <= s.lo[k]) return false; // a coordinate plane separates
+    m_undecided.clear();
+    const bool filter = m_tame && s.tame;
+    // The facets: a polygon beyond one is outside; a vertex inside all is inside
+    std::uint64_t inside = 0; // bit k: vertex k certainly strictly inside every facet so far
+    if (filter && s.points.size() <= 64)
+      inside = s.points.size() == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << s.points.size()) - 1;
+    for (std::size_t f = 0; f < m_facets.size(); ++f) {
+      if (!filter) {
+        m_undecided.push_back({Axis::facet, f, 0});
+        continue;
+      }
+      bool all_beyond = true, some_within = false;
+      for (std::size_t k = 0; k < s.p.size(); ++k) {
+        Bounded v = plane_value(m_facets[f].n, s.p[k], m_p[m_facets[f].on]);
+        double e = error(v);
+        all_beyond &= v.v >= e;
+        if (v.v < -e) some_within = true;
+        else if (k < 64) inside &= ~(std::uint64_t{1} << k);
+      }
+      if (all_beyond) return false;
+      if (!some_within) m_undecided.push_back({Axis::facet, f, 0});
+    }
+    if (inside != 0) return true;
+    // The polygon's plane
+    if (!filter) m_undecided.push_back({Axis::own_plane, 0, 0});
+    else {
+      Spread h, b;
+      b.add({0, 0});
+      for (const Vec3d& x : m_p) h.add(plane_value(s.n, x, s.p[0]));
+      int v = verdict(h, b);
+      if (v > 0) return false;
+      if (v == 0) m_undecided.push_back({Axis::own_plane, 0, 0});
+    }
+    // The edge pairs
+    for (std::size_t i = 0; i < m_edges.size(); ++i)
+      for (std::size_t k = 0; k < s.edges.size(); ++k) {
+        if (cross_structurally_zero(m_edges[i].zeros, s.edge_zeros[k])) continue; // parallel: no axis
+        if (!filter) {
+          m_undecided.push_back({Axis::edge_pair, i, k});
+          continue;
         }
-    for (const Axis& x : undecided)
-      if (separates(exact(x, blocker), h, blocker)) return false;
+        BoundedVector d = cross(m_edges[i].d, s.e[k]);
+        Spread h, b;
+        for (const Vec3d& x : m_p) h.add(dot(d, x));
+        for (const Vec3d& x : s.p) b.add(dot(d, x));
+        int v = verdict(h, b);
+        if (v > 0) return false;
+        if (v == 0) m_undecided.push_back({Axis::edge_pair, i, k});
+      }
+    for (const Axis& x : m_undecided)
+      if (separates_exactly(x, s)) return false;
     return true;
   }
 
 private:
-  /// The exact vector of an axis the filter left undecided.
-  Vector_3 exact(const Axis& x, std::span<const Point_3> blocker) const {
-    const std::vector<Point_3>& h = m_points;
+  struct Facet {
+    Vector_3 normal; ///< outward: every hull point h has normal·(h - points[on]) <= 0
+    std::size_t on = 0;
+    Vec3d n{};
+  };
+  struct Edge {
+    Vector_3 dir;
+    unsigned zeros = 0;
+    Vec3d d{};
+  };
+  struct Axis {
+    enum Kind { facet, own_plane, edge_pair } kind;
+    std::size_t i, k; ///< facet i; or hull edge i and the polygon's edge k
+  };
+
+  bool separates_exactly(const Axis& x, const Shape& s) const {
     switch (x.kind) {
-    case Axis::Kind::hull_triple: return cross(h[x.j] - h[x.i], h[x.k] - h[x.i]);
-    case Axis::Kind::blocker_normal: return newell_normal(blocker);
-    case Axis::Kind::edge_pair: return cross(h[x.j] - h[x.i], blocker[(x.k + 1) % blocker.size()] - blocker[x.k]);
+    case Axis::facet: {
+      const Facet& f = m_facets[x.i];
+      return std::all_of(s.points.begin(), s.points.end(),
+                         [&](const Point_3& q) { return sgn(dot(f.normal, q - m_points[f.on])) >= 0; });
     }
-    return {0, 0, 0};
-  }
-
-  Axis axis(Axis shape, const IntervalVector_3& approx) const {
-    Axis x = shape;
-    x.approx = approx;
-    if (approx.x.is_zero() && approx.y.is_zero() && approx.z.is_zero()) {
-      x.usable = false;
-      return x;
+    case Axis::own_plane: return separates(s.normal, m_points, s.points);
+    case Axis::edge_pair: return separates(cross(m_edges[x.i].dir, s.edges[x.k]), m_points, s.points);
     }
-    std::tie(x.hull_lo, x.hull_hi) = project_range(approx, m_approx);
-    return x;
-  }
-
-  /// Some four hull points are not coplanar (a flat hull has no interior).
-  bool is_full() const {
-    const std::vector<Point_3>& h = m_points;
-    for (std::size_t i = 2; i < h.size(); ++i)
-      for (std::size_t j = i + 1; j < h.size(); ++j)
-        if (orientation(h[0], h[1], h[i], h[j]) != Sign::zero) return true;
-    // h[0], h[1] may be aligned with every other point: test all triples against a fourth
-    for (std::size_t i = 0; i < h.size(); ++i)
-      for (std::size_t j = i + 1; j < h.size(); ++j)
-        for (std::size_t k = j + 1; k < h.size(); ++k)
-          for (std::size_t l = k + 1; l < h.size(); ++l)
-            if (orientation(h[i], h[j], h[k], h[l]) != Sign::zero) return true;
     return false;
   }
 
+  /// Sign of det[b - a, c - a, d - a] over the hull's points: filtered, exact where it cannot tell.
+  int side(std::size_t a, std::size_t b, std::size_t c, std::size_t d) const {
+    if (m_tame) {
+      const Vec3d &pa = m_p[a], &pb = m_p[b], &pc = m_p[c], &pd = m_p[d];
+      BoundedVector u{in(pb[0]) - in(pa[0]), in(pb[1]) - in(pa[1]), in(pb[2]) - in(pa[2])};
+      BoundedVector v{in(pc[0]) - in(pa[0]), in(pc[1]) - in(pa[1]), in(pc[2]) - in(pa[2])};
+      BoundedVector w{in(pd[0]) - in(pa[0]), in(pd[1]) - in(pa[1]), in(pd[2]) - in(pa[2])};
+      Bounded det = (u.y * v.z - u.z * v.y) * w.x + (u.z * v.x - u.x * v.z) * w.y + (u.x * v.y - u.y * v.x) * w.z;
+      int s = certain_sign(det);
+      if (s != uncertain) return s;
+    }
+    return static_cast<int>(orientation(m_points[a], m_points[b], m_points[c], m_points[d]));
+  }
+
+  /// Facets: the planes through three hull points with every other point on one closed side and
+  /// some strictly (none when the hull is flat), each plane once.
+  void find_facets() {
+    const std::size_t n = m_points.size();
+    std::vector<std::vector<std::size_t>> seen; // each facet's points, increasing
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j)
+        for (std::size_t k = j + 1; k < n; ++k) {
+          bool pos = false, neg = false;
+          std::vector<std::size_t> on{i, j, k};
+          for (std::size_t l = 0; l < n && !(pos && neg); ++l) {
+            if (l == i || l == j || l == k) continue;
+            int sd = side(i, j, k, l);
+            pos |= sd > 0;
+            neg |= sd < 0;
+            if (sd == 0) on.push_back(l);
+          }
+          if ((pos && neg) || (!pos && !neg)) continue; // not a supporting plane, or i, j, k collinear
+          std::sort(on.begin(), on.end());
+          if (std::find(seen.begin(), seen.end(), on) != seen.end()) continue;
+          seen.push_back(on);
+          Facet f;
+          f.normal = cross(m_points[j] - m_points[i], m_points[k] - m_points[i]);
+          if (pos) f.normal = -f.normal;
+          f.on = i;
+          f.n = approx(f.normal, m_tame);
+          m_facets.push_back(std::move(f));
+          m_facet_points.push_back(std::move(on));
+        }
+  }
+
+  /// Edges: the sides of each facet's points' convex hull in its plane (a pair with every other
+  /// point of the facet on one side of its line), each once; collinear points give extra pairs
+  /// along one side, harmless.
+  void find_edges() {
+    std::vector<std::pair<std::size_t, std::size_t>> seen;
+    for (std::size_t f = 0; f < m_facets.size(); ++f) {
+      const std::vector<std::size_t>& on = m_facet_points[f];
+      // a hull point off the facet, so that side(a, b, c, off) tells c's side of the line ab in the plane
+      std::size_t off = 0;
+      while (std::binary_search(on.begin(), on.end(), off)) ++off;
+      for (std::size_t x = 0; x < on.size(); ++x)
+        for (std::size_t y = x + 1; y < on.size(); ++y) {
+          bool pos = false, neg = false;
+          for (std::size_t z = 0; z < on.size() && !(pos && neg) && on.size() > 3; ++z) {
+            if (z == x || z == y) continue;
+            int sd = side(on[x], on[y], on[z], off);
+            pos |= sd > 0;
+            neg |= sd < 0;
+          }
+          if (pos && neg) continue;
+          std::pair<std::size_t, std::size_t> key{on[x], on[y]};
+          if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+          seen.push_back(key);
+          Edge e;
+          e.dir = m_points[on[y]] - m_points[on[x]];
+          e.zeros = zero_mask(e.dir);
+          e.d = approx(e.dir, m_tame);
+          m_edges.push_back(std::move(e));
+        }
+    }
+  }
+
   std::vector<Point_3> m_points;
-  std::vector<IntervalVector_3> m_approx;
-  std::vector<Axis> m_axes;
+  std::vector<Vec3d> m_p;
+  Vec3d m_lo{}, m_hi{};
+  bool m_tame = true;
+  std::vector<Facet> m_facets;
+  std::vector<std::vector<std::size_t>> m_facet_points;
+  std::vector<Edge> m_edges;
   bool m_full = false;
+  mutable std::vector<Axis> m_undecided; ///< scratch of meets_interior
 };
 
 } // namespace
 
 bool meets_hull_interior(std::span<const Point_3> a, std::span<const Point_3> b, std::span<const Point_3> blocker) {
-  return Hull(a, b).meets_interior(blocker);
+  return Hull(a, b).meets_interior(Shape(blocker));
 }
 
 bool can_exchange(const Scene& scene, int a, int b) {
@@ -175,10 +352,23 @@ bool can_exchange(const Scene& scene, int a, int b) {
   return some_in_front(vb, pa, va[0]) && some_in_front(va, pb, vb[0]);
 }
 
+namespace {
+/// Every turn of a simple polygon to one side or straight. Exact.
+bool is_convex(const std::vector<Point_2>& poly) {
+  int turn = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    int o = static_cast<int>(orientation(poly[i], poly[(i + 1) % poly.size()], poly[(i + 2) % poly.size()]));
+    if (o != 0 && turn != 0 && o != turn) return false;
+    if (o != 0) turn = o;
+  }
+  return true;
+}
+} // namespace
+
 struct ShaftCuller::Impl {
   const Scene* scene = nullptr;
   std::vector<std::vector<Point_3>> points;
-  std::vector<std::vector<std::array<Point_3, 3>>> triangles;
+  std::vector<std::vector<Shape>> shapes; ///< per polygon: itself if convex, else its triangles
   internal::BoxTree tree;
 };
 
@@ -190,14 +380,20 @@ ShaftCuller::ShaftCuller(const Scene& scene) : m_impl(std::make_unique<Impl>()) 
     int axis = dominant_axis(p.normal);
     std::vector<Point_2> flat;
     for (const Point_3& v : pts) flat.push_back(project(v, axis, false));
-    auto tris = internal::ear_clip(flat);
-    if (!tris) throw std::logic_error("ShaftCuller: a scene polygon could not be triangulated");
-    std::vector<std::array<Point_3, 3>> ts;
-    for (const auto& t : *tris)
-      ts.push_back({pts[static_cast<std::size_t>(t[0])], pts[static_cast<std::size_t>(t[1])], pts[static_cast<std::size_t>(t[2])]});
+    std::vector<Shape> shapes;
+    if (is_convex(flat)) shapes.emplace_back(pts);
+    else {
+      auto tris = internal::ear_clip(flat);
+      if (!tris) throw std::logic_error("ShaftCuller: a scene polygon could not be triangulated");
+      for (const auto& t : *tris) {
+        std::array<Point_3, 3> tri{pts[static_cast<std::size_t>(t[0])], pts[static_cast<std::size_t>(t[1])],
+                                   pts[static_cast<std::size_t>(t[2])]};
+        shapes.emplace_back(tri);
+      }
+    }
     boxes.push_back(internal::Box3::around(pts));
     m_impl->points.push_back(std::move(pts));
-    m_impl->triangles.push_back(std::move(ts));
+    m_impl->shapes.push_back(std::move(shapes));
   }
   m_impl->tree = internal::BoxTree(std::move(boxes));
 }
@@ -214,7 +410,7 @@ std::vector<int> ShaftCuller::blockers(std::span<const Point_3> a, std::span<con
   if (!candidates) found = m_impl->tree.query(internal::Box3::around(both));
   for (int c : candidates ? *candidates : std::span<const int>(found)) {
     if (c == skip_a || c == skip_b) continue;
-    for (const std::array<Point_3, 3>& t : m_impl->triangles[static_cast<std::size_t>(c)])
+    for (const Shape& t : m_impl->shapes[static_cast<std::size_t>(c)])
       if (hull.meets_interior(t)) {
         out.push_back(c);
         if (first_only) return out;

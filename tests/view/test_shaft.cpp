@@ -1,0 +1,136 @@
+// Exact shaft tests (the blocker lists of paper sec. 5.3): whether a convex polygon meets the
+// interior of the convex hull of two elements. Hand cases for the touching configurations a room
+// is full of, then random lattice input against an independent reference: every separating axis
+// a brute-force argument allows (the normals of all triples of hull points, the blocker's normal,
+// all pairs of hull points crossed with the blocker's edges), decided in rationals without filter.
+#include "penumbra/exact/polygon_2.hpp"
+#include "penumbra/exact/predicates.hpp"
+#include "penumbra/view/shaft.hpp"
+
+#include <catch2/catch.hpp>
+#include <rapidcheck/catch.h>
+
+#include <algorithm>
+#include <vector>
+
+using namespace penumbra;
+
+namespace {
+
+Rational q(long n, long d = 1) {
+  Rational r(n, d);
+  r.canonicalize();
+  return r;
+}
+
+/// Whether d weakly separates two point sets; a zero axis separates nothing.
+bool separates(const Vector_3& d, const std::vector<Point_3>& h, const std::vector<Point_3>& b) {
+  if (d.is_zero()) return false;
+  const Point_3 o{0, 0, 0};
+  auto range = [&](const std::vector<Point_3>& pts) {
+    Rational lo = dot(d, pts[0] - o), hi = lo;
+    for (const Point_3& p : pts) {
+      Rational v = dot(d, p - o);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    return std::pair{lo, hi};
+  };
+  auto [h_lo, h_hi] = range(h);
+  auto [b_lo, b_hi] = range(b);
+  return b_hi <= h_lo || h_hi <= b_lo;
+}
+
+bool reference(const std::vector<Point_3>& a, const std::vector<Point_3>& b, const std::vector<Point_3>& blocker) {
+  std::vector<Point_3> h = a;
+  h.insert(h.end(), b.begin(), b.end());
+  bool full = false;
+  for (std::size_t i = 0; i < h.size() && !full; ++i)
+    for (std::size_t j = 0; j < h.size() && !full; ++j)
+      for (std::size_t k = 0; k < h.size() && !full; ++k)
+        for (std::size_t l = 0; l < h.size() && !full; ++l) full = orientation(h[i], h[j], h[k], h[l]) != Sign::zero;
+  if (!full) return false; // a flat hull has no interior
+  if (separates(newell_normal(blocker), h, blocker)) return false;
+  for (std::size_t i = 0; i < h.size(); ++i)
+    for (std::size_t j = 0; j < h.size(); ++j) {
+      for (std::size_t k = 0; k < h.size(); ++k)
+        if (separates(cross(h[j] - h[i], h[k] - h[i]), h, blocker)) return false;
+      for (std::size_t k = 0; k < blocker.size(); ++k)
+        if (separates(cross(h[j] - h[i], blocker[(k + 1) % blocker.size()] - blocker[k]), h, blocker)) return false;
+    }
+  return true;
+}
+
+/// A convex polygon from lattice points, in one of a few planes (axis-aligned and slanted), the
+/// lattice's unit 1/scale: scale 2 keeps every coordinate a short double (the filter's points
+/// stay exact), 10 and 3 do not.
+std::vector<Point_3> lattice_polygon(long scale, int plane, long offset) {
+  std::vector<Point_2> pts;
+  const int n = *rc::gen::inRange(3, 6);
+  for (int i = 0; i < n; ++i) pts.push_back({q(*rc::gen::inRange(0, 5)), q(*rc::gen::inRange(0, 5))});
+  std::vector<Point_2> hull = convex_hull(pts);
+  if (hull.size() < 3) hull = pts; // collinear or repeated: a polygon without area, kept
+  std::vector<Point_3> out;
+  for (const Point_2& p : hull) {
+    Rational x = p.x / scale, y = p.y / scale, c = q(offset, scale);
+    switch (plane) {
+    case 0:
+      out.push_back({x, y, c});
+      break;
+    case 1:
+      out.push_back({x, c, y});
+      break;
+    case 2:
+      out.push_back({c, x, y});
+      break;
+    default:
+      out.push_back({x, y, x + c});
+      break;
+    }
+  }
+  return out;
+}
+
+} // namespace
+
+TEST_CASE("shaft tests: polygons touching the hull only on its boundary do not meet its interior", "[view][shaft]") {
+  // Floor square and ceiling square of the unit cube
+  std::vector<Point_3> floor{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  std::vector<Point_3> ceiling{{0, 0, 1}, {0, 1, 1}, {1, 1, 1}, {1, 0, 1}};
+  // A wall on the cube's side, a rug on the floor, a block standing on the floor outside
+  std::vector<Point_3> wall{{0, 0, 0}, {0, 1, 0}, {0, 1, 1}, {0, 0, 1}};
+  std::vector<Point_3> rug{{q(1, 4), q(1, 4), 0}, {q(3, 4), q(1, 4), 0}, {q(3, 4), q(3, 4), 0}};
+  std::vector<Point_3> outside{{q(3, 2), 0, 0}, {q(3, 2), 1, 0}, {q(3, 2), 1, 1}};
+  std::vector<Point_3> corner{{1, 1, 0}, {2, 2, 0}, {2, 2, 1}}; // touches the hull at its corner (1, 1, 0)
+  CHECK_FALSE(meets_hull_interior(floor, ceiling, wall));
+  CHECK_FALSE(meets_hull_interior(floor, ceiling, rug));
+  CHECK_FALSE(meets_hull_interior(floor, ceiling, outside));
+  CHECK_FALSE(meets_hull_interior(floor, ceiling, corner));
+  // A table top inside, a pole through the middle with no vertex inside, a sheet poking in by a sliver
+  std::vector<Point_3> table{{q(1, 4), q(1, 4), q(1, 2)}, {q(3, 4), q(1, 4), q(1, 2)}, {q(3, 4), q(3, 4), q(1, 2)}};
+  std::vector<Point_3> across{{-1, q(1, 2), -1}, {2, q(1, 2), -1}, {q(1, 2), q(1, 2), 3}};
+  std::vector<Point_3> sliver{{q(-1, 10), 0, q(1, 2)}, {q(1, 100), q(1, 2), q(1, 2)}, {q(-1, 10), 1, q(1, 2)}};
+  CHECK(meets_hull_interior(floor, ceiling, table));
+  CHECK(meets_hull_interior(floor, ceiling, across));
+  CHECK(meets_hull_interior(floor, ceiling, sliver));
+  // The same sheet stopping exactly at the wall's plane: touching only
+  std::vector<Point_3> flush{{q(-1, 10), 0, q(1, 2)}, {0, q(1, 2), q(1, 2)}, {q(-1, 10), 1, q(1, 2)}};
+  CHECK_FALSE(meets_hull_interior(floor, ceiling, flush));
+  // Coplanar elements span no interior
+  std::vector<Point_3> beside{{1, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}};
+  CHECK_FALSE(meets_hull_interior(floor, beside, table));
+}
+
+TEST_CASE("shaft tests equal a brute-force exact separating-axis test on random lattice input", "[view][shaft][prop]") {
+  rc::prop("same answer", [] {
+    const long scale = *rc::gen::element(2L, 10L, 3L);
+    auto polygon = [&] { return lattice_polygon(scale, *rc::gen::inRange(0, 4), *rc::gen::inRange(0, 5)); };
+    std::vector<Point_3> a = polygon(), b = polygon();
+    for (int t = 0; t < 8; ++t) {
+      std::vector<Point_3> blocker = polygon();
+      bool expected = reference(a, b, blocker);
+      RC_ASSERT(meets_hull_interior(a, b, blocker) == expected);
+      RC_CLASSIFY(expected, "meets");
+    }
+  });
+}
