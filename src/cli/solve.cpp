@@ -135,6 +135,8 @@ SolutionMesh solve_vdhr_into(const Scene& scene, const SolveOptions& o, const Pr
   report.add_count("views.computed", s.views);
   report.add_count("views.unoccluded", s.views_unoccluded);
   report.add_count("views.region_vertices", s.view_vertices);
+  report.add_count("views.list_polygons", s.view_candidates);
+  report.add_count("views.blocking_polygons", s.view_blockers);
   report.add_count("refinements.receiver", s.receiver_refinements);
   report.add_count("refinements.source", s.source_refinements);
   report.add_count("pairs.facing", s.pairs_facing);

@@ -2,6 +2,7 @@
 
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/parallel.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/scene/scene.hpp"
 #include "penumbra/skeleton/skeleton.hpp"
 
@@ -109,21 +110,25 @@ const std::vector<OracleEvent>& EventOracle::events(int source, int receiver) {
   return it->second;
 }
 
-void EventOracle::prefetch(std::vector<std::pair<int, int>> pairs, unsigned threads) {
+void EventOracle::prefetch(std::vector<std::pair<int, int>> pairs, unsigned threads, const ProgressSink* progress) {
   std::sort(pairs.begin(), pairs.end());
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   std::erase_if(pairs, [&](const std::pair<int, int>& p) { return m_cache.count(p) > 0 || m_failed.count(p) > 0; });
   if (pairs.empty()) return;
+  // A receiver's pairs in a row: each finder reads the arcs landing on a receiver once for all its sources
+  std::stable_sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
   threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(pairs.size())));
   while (m_finders.size() < threads) m_finders.push_back(std::make_unique<EventFinder>(m_skeleton.events(m_viewer)));
   std::vector<std::vector<OracleEvent>> found(pairs.size());
   std::vector<std::optional<std::string>> error(pairs.size());
+  PhaseProgress meter(progress, "vdhr events", pairs.size(), "polygon pairs");
   parallel_for(pairs.size(), threads, [&](std::size_t i, unsigned worker) {
     try {
       found[i] = find(*m_finders[worker], pairs[i].first, pairs[i].second);
     } catch (const std::exception& e) {
       error[i] = e.what();
     }
+    meter.advance();
   });
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (error[i]) m_failed.emplace(pairs[i], *error[i]);

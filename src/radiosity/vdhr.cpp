@@ -190,6 +190,7 @@ struct ViewCounters {
   DegeneracyCounts tags;
   std::uint64_t region_vertices = 0, unoccluded = 0, by_rays = 0, rays = 0, mpfr = 0, double_only = 0;
   std::uint64_t inexact = 0, inexact_failed = 0;
+  std::uint64_t candidates = 0, blockers = 0; ///< polygons of the lists looked at; those that removed something
   double mpfr_max_difference = 0;
 };
 
@@ -660,6 +661,8 @@ private:
     for (Degeneracy g : DegeneracyCounts::all()) counts.tags.add(g, d[g]);
     counts.region_vertices += view.vertex_count();
     counts.unoccluded += view.unoccluded;
+    counts.candidates += static_cast<std::uint64_t>(view.candidates);
+    counts.blockers += static_cast<std::uint64_t>(view.blockers);
   }
 
   /// Views not computed yet, on all threads; each request writes its own slot.
@@ -667,9 +670,13 @@ private:
     ff.assign(todo.size(), ViewValue{});
     const std::size_t threads = static_cast<std::size_t>(std::max(1, std::min<int>(m_o.threads, static_cast<int>(todo.size()))));
     std::vector<ViewCounters> counts(threads);
+    PhaseProgress meter(&m_progress, "vdhr views", todo.size(), "views");
     parallel_for(
         todo.size(), static_cast<unsigned>(threads),
-        [&](std::size_t i, unsigned t) { ff[i] = compute_view(todo[i], counts[t]); },
+        [&](std::size_t i, unsigned t) {
+          ff[i] = compute_view(todo[i], counts[t]);
+          meter.advance();
+        },
         // MPFR keeps constants (π, atan's tables) per thread: free them before the thread ends
         [&](unsigned) {
           if (m_o.mpfr_bits > 0) mpfr_free_cache();
@@ -677,6 +684,8 @@ private:
     for (const ViewCounters& c : counts) {
       for (Degeneracy g : DegeneracyCounts::all()) m_stats.degeneracies.add(g, c.tags[g]);
       m_stats.view_vertices += c.region_vertices;
+      m_stats.view_candidates += c.candidates;
+      m_stats.view_blockers += c.blockers;
       m_stats.views_unoccluded += c.unoccluded;
       m_stats.views_by_rays += c.by_rays;
       m_stats.views_inexact += c.inexact;
@@ -1094,7 +1103,7 @@ private:
     for (Link& l : m_links)
       if (l.alive && !l.blockers.empty() && worth_a_look(l) && measures(l).can_split_r) pairs.emplace_back(l.source, l.receiver);
     if (pairs.empty()) return;
-    event_oracle().prefetch(std::move(pairs), static_cast<unsigned>(m_o.threads));
+    event_oracle().prefetch(std::move(pairs), static_cast<unsigned>(m_o.threads), &m_progress);
     m_seconds_events += std::chrono::duration<double>(Clock::now() - t0).count();
   }
 

@@ -2,6 +2,7 @@
 // "Events on a receiver".
 #include "penumbra/skeleton/events.hpp"
 
+#include "penumbra/exact/bounded.hpp"
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/scene/point_location.hpp"
@@ -267,6 +268,19 @@ std::vector<Box2> chord_boxes(const std::vector<Point_3>& polyline) {
   return out;
 }
 
+/// Whether chords [a, b] and [c, d] of a plane with normal n certainly do not meet: one lies
+/// strictly on one side of the other's line (doubles within one unit in the last place of the
+/// exact points; a running error bound, exact/bounded.hpp). False says nothing.
+bool certainly_apart(const Double_3& a, const Double_3& b, const Double_3& c, const Double_3& d, const Double_3& n) {
+  const BoundedVector_3 nb = bounded(n);
+  auto one_side = [&](const Double_3& p, const Double_3& q, const Double_3& x, const Double_3& y) {
+    const BoundedVector_3 pb = bounded(p), u = bounded(q) - pb;
+    int sx = certain_sign(dot(cross(u, bounded(x) - pb), nb)), sy = certain_sign(dot(cross(u, bounded(y) - pb), nb));
+    return sx != uncertain && sx == sy;
+  };
+  return one_side(a, b, c, d) || one_side(c, d, a, b);
+}
+
 /// Where chord [c, d] meets chord [a, b] (coplanar, in the plane with normal n): the parameters
 /// s in [0, 1] along a -> b, exactly; for collinear chords, where c and d fall strictly inside.
 std::vector<Rational> chord_crossings(const Point_3& a, const Point_3& b, const Point_3& c, const Point_3& d,
@@ -325,12 +339,14 @@ struct EventFinder::State {
   }
 
   /// Whether the arc, filed under polygon qr, joins the source and the receiver: its lines land on
-  /// the receiver's closed region at qr's end, and at the other end land on the source's, or meet
-  /// a vertex or an edge of the source as a generator (a thin source, whose boundary a line
-  /// grazes without ending there).
-  bool reaches(const Arc& a, int source, int receiver, int qr) const {
+  /// the receiver's closed region at qr's end (lands_on_receiver), and at the other end land on
+  /// the source's, or meet a vertex or an edge of the source as a generator (a thin source, whose
+  /// boundary a line grazes without ending there) (reaches_source).
+  bool lands_on_receiver(const Arc& a, int receiver, int qr) const {
     if (a.extremities[0] != qr && a.extremities[1] != qr) return false;
-    if (!lands_on(a.point, a.direction, receiver, qr)) return false;
+    return lands_on(a.point, a.direction, receiver, qr);
+  }
+  bool reaches_source(const Arc& a, int source, int receiver, int qr) const {
     int other = a.extremities[0] == qr ? a.extremities[1] : a.extremities[0];
     if (other >= 0 && partners[static_cast<std::size_t>(source)].count(other) &&
         lands_on(a.point, a.direction, source, other))
@@ -693,6 +709,12 @@ struct EventFinder::State {
                                               const ReceiverFrame& frame, int source, int receiver, bool kinds) const {
     std::vector<std::vector<Box2>> boxes;
     for (const ReceiverEvent& e : events) boxes.push_back(chord_boxes(e.polyline));
+    // The filter's doubles of every polyline vertex
+    bool in_range = true;
+    const Double_3 n = filter_input(pl.n, in_range);
+    std::vector<std::vector<Double_3>> approx(events.size());
+    for (std::size_t i = 0; i < events.size(); ++i)
+      for (const Point_3& x : events[i].polyline) approx[i].push_back(filter_input(x, in_range));
     std::vector<std::vector<ReceiverEvent>> parts(events.size());
     std::size_t total = 0;
     for (std::size_t i = 0; i < events.size(); ++i) {
@@ -703,6 +725,7 @@ struct EventFinder::State {
         for (std::size_t k = 0; k + 1 < e.polyline.size(); ++k)
           for (std::size_t l = 0; l + 1 < events[j].polyline.size(); ++l) {
             if (!boxes[i][k].meets(boxes[j][l])) continue;
+            if (in_range && certainly_apart(approx[i][k], approx[i][k + 1], approx[j][l], approx[j][l + 1], n)) continue;
             for (const Rational& c : chord_crossings(e.polyline[k], e.polyline[k + 1], events[j].polyline[l],
                                                      events[j].polyline[l + 1], pl.n))
               cuts.insert({c, k});
@@ -797,10 +820,35 @@ struct EventFinder::State {
     return g;
   }
 
+  /// The arcs, filed under a polygon in contact with the receiver (its partners), whose lines
+  /// land on the receiver: what every source's events on it are read from. Kept for the last
+  /// receiver asked, since callers ask of one receiver with many sources in a row (the set is
+  /// complete once a polygon is named, so it does not depend on what was asked before).
+  struct Landing {
+    int receiver = -1;
+    std::vector<std::vector<Arc>> filed;                   ///< per partner, its arcs
+    std::vector<int> partner;                              ///< each filed vector's partner
+    std::vector<std::pair<std::size_t, std::size_t>> arcs; ///< (filed vector, arc) landing on the receiver
+  };
+  const Landing& landing_on(int receiver) {
+    if (landing.receiver == receiver) return landing;
+    landing = Landing{};
+    for (int qr : partners[static_cast<std::size_t>(receiver)]) {
+      landing.filed.push_back(lazy.ending_on(qr));
+      landing.partner.push_back(qr);
+      const std::vector<Arc>& arcs = landing.filed.back();
+      for (std::size_t k = 0; k < arcs.size(); ++k)
+        if (lands_on_receiver(arcs[k], receiver, qr)) landing.arcs.emplace_back(landing.filed.size() - 1, k);
+    }
+    landing.receiver = receiver;
+    return landing;
+  }
+
   const SkeletonScene& sk;
   const SkeletonNodes& nodes;
   const ExactViewer& viewer;
   LazyArcs lazy;
+  Landing landing;
   std::vector<int> plane_index;
   std::vector<std::set<int>> partners;
   std::vector<std::vector<int>> crossing; ///< per polygon, the polygons whose interior crosses its own
@@ -865,11 +913,13 @@ ReceiverEvents EventFinder::between(int source, int receiver, double tolerance, 
   out.facing = facing(scene, source, receiver) && facing(scene, receiver, source);
   Plane pl = plane_of(scene, receiver);
   std::set<std::pair<ArcSupport, std::array<int, 2>>> seen;
-  for (int qr : m->partners[static_cast<std::size_t>(receiver)]) {
-    const std::vector<Arc> arcs = m->lazy.ending_on(qr);
-    out.events.reserve(out.events.size() + arcs.size()); // a growing vector would copy the events
-    for (const Arc& a : arcs) {
-      if (!m->reaches(a, source, receiver, qr) || !seen.insert({a.support, a.nodes}).second) continue;
+  const State::Landing& landing = m->landing_on(receiver);
+  out.events.reserve(landing.arcs.size()); // a growing vector would copy the events
+  {
+    for (const auto& [f, k] : landing.arcs) {
+      const Arc& a = landing.filed[f][k];
+      const int qr = landing.partner[f];
+      if (!m->reaches_source(a, source, receiver, qr) || !seen.insert({a.support, a.nodes}).second) continue;
       ++out.arcs;
       if (m->on_receiver(a, receiver)) {
         ++out.on_boundary;

@@ -15,27 +15,13 @@ namespace penumbra {
 
 namespace {
 
-using Vec3d = std::array<double, 3>;
-
-/// Nonzero doubles in [2^-300, 2^300]: the filter's products of degree 3 neither underflow to a
-/// magnitude its absolute bound misses nor overflow (exact/bounded.hpp).
-bool tame(double x) { return x == 0 || (std::fabs(x) >= 0x1p-300 && std::fabs(x) <= 0x1p300); }
-
-/// Within one unit in the last place of q (GMP truncates toward zero); `all_tame` cleared when
-/// the double is outside the filter's range.
-double approx(const Rational& q, bool& all_tame) {
-  double x = q.get_d();
-  all_tame &= tame(x);
-  return x;
-}
-Vec3d approx(const Point_3& p, bool& all_tame) { return {approx(p.x, all_tame), approx(p.y, all_tame), approx(p.z, all_tame)}; }
-Vec3d approx(const Vector_3& v, bool& all_tame) { return {approx(v.x, all_tame), approx(v.y, all_tame), approx(v.z, all_tame)}; }
+using Vec3d = Double_3;
 
 /// Bit k set: coordinate k of v is exactly zero.
 unsigned zero_mask(const Vector_3& v) { return (sgn(v.x) == 0 ? 1u : 0u) | (sgn(v.y) == 0 ? 2u : 0u) | (sgn(v.z) == 0 ? 4u : 0u); }
 
 /// Whether the cross product of two vectors with these zero masks is zero by their zeros alone
-/// (parallel to one coordinate axis, or both in one coordinate plane's normal direction...).
+/// (both along one coordinate axis, say), so that no arithmetic need decide it.
 bool cross_structurally_zero(unsigned a, unsigned b) {
   auto zero = [](unsigned m, int k) { return (m >> k) & 1u; };
   // component i of a x b is a_j b_k - a_k b_j, (i, j, k) cyclic
@@ -46,21 +32,8 @@ bool cross_structurally_zero(unsigned a, unsigned b) {
   return true;
 }
 
-Bounded in(double x) { return Bounded::input(x); }
-
 /// n·(x - o), with its bound.
-Bounded plane_value(const Vec3d& n, const Vec3d& x, const Vec3d& o) {
-  return in(n[0]) * (in(x[0]) - in(o[0])) + in(n[1]) * (in(x[1]) - in(o[1])) + in(n[2]) * (in(x[2]) - in(o[2]));
-}
-
-struct BoundedVector {
-  Bounded x, y, z;
-};
-BoundedVector cross(const Vec3d& a, const Vec3d& b) {
-  return {in(a[1]) * in(b[2]) - in(a[2]) * in(b[1]), in(a[2]) * in(b[0]) - in(a[0]) * in(b[2]),
-          in(a[0]) * in(b[1]) - in(a[1]) * in(b[0])};
-}
-Bounded dot(const BoundedVector& d, const Vec3d& p) { return d.x * in(p[0]) + d.y * in(p[1]) + d.z * in(p[2]); }
+Bounded plane_value(const Vec3d& n, const Vec3d& x, const Vec3d& o) { return dot(bounded(n), bounded(x) - bounded(o)); }
 
 /// What a set of bounded values says of their exact values: each lies in [v - e, v + e], so every
 /// exact value is at least lo_min and at most hi_max, the largest at least lo_max and the smallest
@@ -114,22 +87,22 @@ struct Shape {
   std::vector<Vec3d> p, e;
   Vec3d n{};
   Vec3d lo{}, hi{}; ///< a box enclosing the exact points
-  bool tame = true;
+  bool in_range = true; ///< every double within the filter's range
 
   explicit Shape(std::span<const Point_3> pts) : points(pts.begin(), pts.end()), normal(newell_normal(pts)) {
     for (std::size_t k = 0; k < points.size(); ++k) {
       edges.push_back(points[(k + 1) % points.size()] - points[k]);
       edge_zeros.push_back(zero_mask(edges.back()));
-      e.push_back(approx(edges.back(), tame));
+      e.push_back(filter_input(edges.back(), in_range));
       Interval x = to_interval(points[k].x), y = to_interval(points[k].y), z = to_interval(points[k].z);
       Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
       for (int a = 0; a < 3; ++a) {
         lo[a] = k == 0 ? l[a] : std::min(lo[a], l[a]);
         hi[a] = k == 0 ? h[a] : std::max(hi[a], h[a]);
       }
-      p.push_back(approx(points[k], tame));
+      p.push_back(filter_input(points[k], in_range));
     }
-    n = approx(normal, tame);
+    n = filter_input(normal, in_range);
   }
 };
 
@@ -145,7 +118,7 @@ public:
     std::sort(m_points.begin(), m_points.end(), LessXYZ{});
     m_points.erase(std::unique(m_points.begin(), m_points.end()), m_points.end());
     for (const Point_3& p : m_points) {
-      m_p.push_back(approx(p, m_tame));
+      m_p.push_back(filter_input(p, m_in_range));
       Interval x = to_interval(p.x), y = to_interval(p.y), z = to_interval(p.z);
       Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
       for (int k = 0; k < 3; ++k) {
@@ -166,7 +139,7 @@ public:
     for (int k = 0; k < 3; ++k)
       if (s.hi[k] <= m_lo[k] || m_hi[k] <= s.lo[k]) return false; // a coordinate plane separates
     m_undecided.clear();
-    const bool filter = m_tame && s.tame;
+    const bool filter = m_in_range && s.in_range;
     // The facets: a polygon beyond one is outside; a vertex inside all is inside
     std::uint64_t inside = 0; // bit k: vertex k certainly strictly inside every facet so far
     if (filter && s.points.size() <= 64)
@@ -206,10 +179,10 @@ public:
           m_undecided.push_back({Axis::edge_pair, i, k});
           continue;
         }
-        BoundedVector d = cross(m_edges[i].d, s.e[k]);
+        BoundedVector_3 d = cross(bounded(m_edges[i].d), bounded(s.e[k]));
         Spread h, b;
-        for (const Vec3d& x : m_p) h.add(dot(d, x));
-        for (const Vec3d& x : s.p) b.add(dot(d, x));
+        for (const Vec3d& x : m_p) h.add(dot(d, bounded(x)));
+        for (const Vec3d& x : s.p) b.add(dot(d, bounded(x)));
         int v = verdict(h, b);
         if (v > 0) return false;
         if (v == 0) m_undecided.push_back({Axis::edge_pair, i, k});
@@ -250,12 +223,9 @@ private:
 
   /// Sign of det[b - a, c - a, d - a] over the hull's points: filtered, exact where it cannot tell.
   int side(std::size_t a, std::size_t b, std::size_t c, std::size_t d) const {
-    if (m_tame) {
-      const Vec3d &pa = m_p[a], &pb = m_p[b], &pc = m_p[c], &pd = m_p[d];
-      BoundedVector u{in(pb[0]) - in(pa[0]), in(pb[1]) - in(pa[1]), in(pb[2]) - in(pa[2])};
-      BoundedVector v{in(pc[0]) - in(pa[0]), in(pc[1]) - in(pa[1]), in(pc[2]) - in(pa[2])};
-      BoundedVector w{in(pd[0]) - in(pa[0]), in(pd[1]) - in(pa[1]), in(pd[2]) - in(pa[2])};
-      Bounded det = (u.y * v.z - u.z * v.y) * w.x + (u.z * v.x - u.x * v.z) * w.y + (u.x * v.y - u.y * v.x) * w.z;
+    if (m_in_range) {
+      const BoundedVector_3 pa = bounded(m_p[a]);
+      Bounded det = dot(cross(bounded(m_p[b]) - pa, bounded(m_p[c]) - pa), bounded(m_p[d]) - pa);
       int s = certain_sign(det);
       if (s != uncertain) return s;
     }
@@ -287,7 +257,7 @@ private:
           f.normal = cross(m_points[j] - m_points[i], m_points[k] - m_points[i]);
           if (pos) f.normal = -f.normal;
           f.on = i;
-          f.n = approx(f.normal, m_tame);
+          f.n = filter_input(f.normal, m_in_range);
           m_facets.push_back(std::move(f));
           m_facet_points.push_back(std::move(on));
         }
@@ -319,7 +289,7 @@ private:
           Edge e;
           e.dir = m_points[on[y]] - m_points[on[x]];
           e.zeros = zero_mask(e.dir);
-          e.d = approx(e.dir, m_tame);
+          e.d = filter_input(e.dir, m_in_range);
           m_edges.push_back(std::move(e));
         }
     }
@@ -328,7 +298,7 @@ private:
   std::vector<Point_3> m_points;
   std::vector<Vec3d> m_p;
   Vec3d m_lo{}, m_hi{};
-  bool m_tame = true;
+  bool m_in_range = true;
   std::vector<Facet> m_facets;
   std::vector<std::vector<std::size_t>> m_facet_points;
   std::vector<Edge> m_edges;

@@ -15,6 +15,9 @@
 
 #include "penumbra/exact/interval.hpp"
 
+#include "penumbra/exact/point.hpp"
+
+#include <array>
 #include <cfloat>
 #include <cmath>
 
@@ -54,6 +57,36 @@ inline int certain_sign(const Bounded& a) {
   if (a.v > e) return 1;
   if (a.v < -e) return -1;
   return uncertain;
+}
+
+/// Nonzero doubles in [2^-300, 2^300]: a filter's products of degree 3 over such inputs neither
+/// underflow to a magnitude the absolute bound misses nor overflow. Filters check their inputs.
+inline bool in_filter_range(double x) { return x == 0 || (std::fabs(x) >= 0x1p-300 && std::fabs(x) <= 0x1p300); }
+
+/// A double within one unit in the last place of q (GMP truncates toward zero), clearing
+/// `in_range` when it is outside the filter's range.
+inline double filter_input(const Rational& q, bool& in_range) {
+  double x = q.get_d();
+  in_range &= in_filter_range(x);
+  return x;
+}
+
+using Double_3 = std::array<double, 3>;
+inline Double_3 filter_input(const Point_3& p, bool& in_range) {
+  return {filter_input(p.x, in_range), filter_input(p.y, in_range), filter_input(p.z, in_range)};
+}
+inline Double_3 filter_input(const Vector_3& v, bool& in_range) {
+  return {filter_input(v.x, in_range), filter_input(v.y, in_range), filter_input(v.z, in_range)};
+}
+
+struct BoundedVector_3 {
+  Bounded x, y, z;
+};
+inline BoundedVector_3 bounded(const Double_3& v) { return {Bounded::input(v[0]), Bounded::input(v[1]), Bounded::input(v[2])}; }
+inline BoundedVector_3 operator-(const BoundedVector_3& a, const BoundedVector_3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+inline Bounded dot(const BoundedVector_3& a, const BoundedVector_3& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+inline BoundedVector_3 cross(const BoundedVector_3& a, const BoundedVector_3& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 
 } // namespace penumbra

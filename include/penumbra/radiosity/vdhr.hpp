@@ -105,6 +105,9 @@ struct VdhrStats {
   std::uint64_t vertices = 0, leaves = 0;
   std::uint64_t polygon_polygon_links = 0, point_polygon_links = 0;
   std::uint64_t views = 0, views_unoccluded = 0, view_vertices = 0;
+  /// Over the exact views: the polygons of their blocker lists looked at, and those that removed
+  /// something from the source (the rest lie outside the view's pyramid or behind the source)
+  std::uint64_t view_candidates = 0, view_blockers = 0;
   std::uint64_t views_by_rays = 0, rays = 0; ///< --ff rays:N: the (vertex, element) pairs estimated by rays, and the rays cast
   std::uint64_t views_mpfr = 0;        ///< --precision mpfr: views whose form factor MPFR evaluated
   std::uint64_t views_double_only = 0; ///< --precision mpfr: limit views in the source's plane, double only

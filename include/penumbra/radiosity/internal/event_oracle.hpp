@@ -10,6 +10,7 @@
 #include "penumbra/exact/point.hpp"
 #include "penumbra/formfactor/contour_real.hpp"
 #include "penumbra/mesh/hierarchical_triangulation.hpp"
+#include "penumbra/progress.hpp"
 #include "penumbra/skeleton/events.hpp"
 
 #include <array>
@@ -74,7 +75,7 @@ public:
   /// each with an event finder of its own. The events are those events() finds for the pair alone,
   /// whatever the thread count; a pair the finder fails on is remembered, and events() throws its
   /// error for it.
-  void prefetch(std::vector<std::pair<int, int>> pairs, unsigned threads);
+  void prefetch(std::vector<std::pair<int, int>> pairs, unsigned threads, const ProgressSink* progress = nullptr);
 
   std::size_t pairs() const { return m_cache.size(); }
 
