@@ -92,8 +92,8 @@ void for_each_piece_inside(const OracleEvent& e, const std::array<Point_2, 3>& t
 
 EventOracle::EventOracle(const Scene& scene, Skeleton& skeleton, const ExactViewer& viewer,
                          std::vector<std::pair<int, bool>> frames)
-    : m_scene(scene), m_skeleton(skeleton), m_viewer(viewer), m_frames(std::move(frames)) {
-  m_finders.push_back(std::make_unique<EventFinder>(skeleton.events(viewer)));
+    : m_scene(scene), m_skeleton(skeleton), m_viewer(viewer), m_frames(std::move(frames)), m_arcs(skeleton.event_arcs()) {
+  m_finders.push_back(std::make_unique<EventFinder>(skeleton.events(viewer, m_arcs)));
   for (const Polygon& p : scene.polygons) {
     std::vector<Vec3> pts;
     for (const Point_3& q : scene.points_of(p)) pts.push_back(to_vec(q));
@@ -115,20 +115,42 @@ void EventOracle::prefetch(std::vector<std::pair<int, int>> pairs, unsigned thre
   pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   std::erase_if(pairs, [&](const std::pair<int, int>& p) { return m_cache.count(p) > 0 || m_failed.count(p) > 0; });
   if (pairs.empty()) return;
-  // A receiver's pairs in a row: each finder reads the arcs landing on a receiver once for all its sources
+  // A receiver's pairs on one thread, in a row: its finder reads the arcs landing on the receiver
+  // (and traces what they need) once for all its sources
   std::stable_sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.second < b.second; });
-  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(pairs.size())));
-  while (m_finders.size() < threads) m_finders.push_back(std::make_unique<EventFinder>(m_skeleton.events(m_viewer)));
+  std::vector<std::size_t> group{0}; // where each receiver's pairs begin
+  for (std::size_t i = 1; i < pairs.size(); ++i)
+    if (pairs[i].second != pairs[i - 1].second) group.push_back(i);
+  group.push_back(pairs.size());
+  const std::size_t groups = group.size() - 1;
+  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(groups)));
+  while (m_finders.size() < threads) m_finders.push_back(std::make_unique<EventFinder>(m_skeleton.events(m_viewer, m_arcs)));
+  // The arcs the finders will read, traced once on all threads (the finders then only read them)
+  std::vector<int> read;
+  for (std::size_t g = 0; g < groups; ++g)
+    for (int p : m_finders.front()->polygons_read(pairs[group[g]].second)) read.push_back(p);
+  std::sort(read.begin(), read.end());
+  read.erase(std::unique(read.begin(), read.end()), read.end());
+  m_arcs->prepare(read, threads, progress);
   std::vector<std::vector<OracleEvent>> found(pairs.size());
   std::vector<std::optional<std::string>> error(pairs.size());
   PhaseProgress meter(progress, "vdhr events", pairs.size(), "polygon pairs");
-  parallel_for(pairs.size(), threads, [&](std::size_t i, unsigned worker) {
-    try {
-      found[i] = find(*m_finders[worker], pairs[i].first, pairs[i].second);
-    } catch (const std::exception& e) {
-      error[i] = e.what();
+  // The receivers with most pairs first, so that the threads finish together
+  std::vector<std::size_t> order(groups);
+  for (std::size_t g = 0; g < groups; ++g) order[g] = g;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return group[a + 1] - group[a] > group[b + 1] - group[b];
+  });
+  parallel_for(groups, threads, [&](std::size_t k, unsigned worker) {
+    const std::size_t g = order[k];
+    for (std::size_t i = group[g]; i < group[g + 1]; ++i) {
+      try {
+        found[i] = find(*m_finders[worker], pairs[i].first, pairs[i].second);
+      } catch (const std::exception& e) {
+        error[i] = e.what();
+      }
+      meter.advance();
     }
-    meter.advance();
   });
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     if (error[i]) m_failed.emplace(pairs[i], *error[i]);

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <iterator>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -578,6 +579,7 @@ struct LazyArcs::State {
   }
 
   Builder builder;
+  std::mutex mutex; ///< held by every public call
   std::vector<std::vector<int>> reaching; ///< per polygon x at x + 1 (null at 0): the nodes reaching it
   std::vector<bool> ready;                ///< per polygon x at x + 1: every arc ending on it is filed
   std::set<ArcSupport> traced;
@@ -593,6 +595,7 @@ LazyArcs::LazyArcs(LazyArcs&&) noexcept = default;
 LazyArcs& LazyArcs::operator=(LazyArcs&&) noexcept = default;
 
 std::vector<Arc> LazyArcs::between(int p, int q) {
+  std::lock_guard<std::mutex> lock(m->mutex);
   std::array<int, 2> want{std::min(p, q), std::max(p, q)};
   m->make_ready(want[0]);
   m->make_ready(want[1]);
@@ -604,12 +607,47 @@ std::vector<Arc> LazyArcs::between(int p, int q) {
 }
 
 std::vector<Arc> LazyArcs::ending_on(int p) {
+  std::lock_guard<std::mutex> lock(m->mutex);
   m->make_ready(p);
   std::vector<Arc> out;
   for (const auto& [pair, ids] : m->by_pair)
     if (pair[0] == p || pair[1] == p)
       for (int id : ids) out.push_back(m->arcs[static_cast<std::size_t>(id)]);
   return out;
+}
+
+void LazyArcs::prepare(const std::vector<int>& polygons, unsigned threads, const ProgressSink* progress) {
+  std::lock_guard<std::mutex> lock(m->mutex);
+  // What make_ready would trace for each polygon not ready, each support once
+  std::set<ArcSupport> todo;
+  std::vector<std::size_t> readied;
+  for (int x : polygons) {
+    std::size_t k = static_cast<std::size_t>(x + 1);
+    if (k >= m->ready.size() || m->ready[k]) continue;
+    readied.push_back(k);
+    for (int i : m->reaching[k])
+      for (const ArcSupport& a : SkeletonArcs::catalogue(m->builder.skeleton_scene(), m->builder.plane_of(), m->builder.node(i)))
+        if (!m->traced.count(a)) todo.insert(a);
+  }
+  const std::vector<ArcSupport> list(todo.begin(), todo.end());
+  std::vector<std::pair<std::vector<Arc>, ArcCounts>> found(list.size());
+  PhaseProgress meter(progress, "arcs", list.size(), "supports");
+  parallel_for(list.size(), std::max(1u, threads), [&](std::size_t i, unsigned) {
+    m->builder.support_arcs(list[i], found[i].first, found[i].second);
+    meter.advance();
+  });
+  std::size_t total = m->arcs.size();
+  for (const auto& f : found) total += f.first.size();
+  m->arcs.reserve(total); // a growing vector would copy the arcs (GMP's moves may throw)
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    m->traced.insert(list[i]);
+    m->counts.add(found[i].second);
+    for (Arc& a : found[i].first) {
+      m->by_pair[a.extremities].push_back(static_cast<int>(m->arcs.size()));
+      m->arcs.push_back(std::move(a));
+    }
+  }
+  for (std::size_t k : readied) m->ready[k] = true;
 }
 
 std::size_t LazyArcs::supports_traced() const { return m->traced.size(); }

@@ -305,8 +305,9 @@ std::vector<Rational> chord_crossings(const Point_3& a, const Point_3& b, const 
 } // namespace
 
 struct EventFinder::State {
-  State(const SkeletonScene& s, const SkeletonNodes& n, const ExactViewer& v, const std::vector<Contact>& contacts)
-      : sk(s), nodes(n), viewer(v), lazy(s, n), plane_index(SkeletonArcs::face_planes(s)), partners(s.faces().size()) {
+  State(const SkeletonScene& s, const SkeletonNodes& n, const ExactViewer& v, const std::vector<Contact>& contacts,
+        std::shared_ptr<LazyArcs> arcs)
+      : sk(s), nodes(n), viewer(v), lazy(std::move(arcs)), plane_index(SkeletonArcs::face_planes(s)), partners(s.faces().size()) {
     const Scene& scene = s.scene();
     for (std::size_t f = 0; f < scene.polygons.size(); ++f) {
       std::set<int> around{static_cast<int>(f)};
@@ -834,7 +835,7 @@ struct EventFinder::State {
     if (landing.receiver == receiver) return landing;
     landing = Landing{};
     for (int qr : partners[static_cast<std::size_t>(receiver)]) {
-      landing.filed.push_back(lazy.ending_on(qr));
+      landing.filed.push_back(lazy->ending_on(qr));
       landing.partner.push_back(qr);
       const std::vector<Arc>& arcs = landing.filed.back();
       for (std::size_t k = 0; k < arcs.size(); ++k)
@@ -847,7 +848,7 @@ struct EventFinder::State {
   const SkeletonScene& sk;
   const SkeletonNodes& nodes;
   const ExactViewer& viewer;
-  LazyArcs lazy;
+  std::shared_ptr<LazyArcs> lazy;
   Landing landing;
   std::vector<int> plane_index;
   std::vector<std::set<int>> partners;
@@ -856,7 +857,15 @@ struct EventFinder::State {
 
 EventFinder::EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
                          const std::vector<Contact>& contacts)
-    : m(std::make_unique<State>(scene, nodes, viewer, contacts)) {}
+    : m(std::make_unique<State>(scene, nodes, viewer, contacts, std::make_shared<LazyArcs>(scene, nodes))) {}
+EventFinder::EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
+                         const std::vector<Contact>& contacts, std::shared_ptr<LazyArcs> arcs)
+    : m(std::make_unique<State>(scene, nodes, viewer, contacts, std::move(arcs))) {}
+
+std::vector<int> EventFinder::polygons_read(int receiver) const {
+  const std::set<int>& p = m->partners.at(static_cast<std::size_t>(receiver));
+  return {p.begin(), p.end()};
+}
 EventFinder::~EventFinder() = default;
 EventFinder::EventFinder(EventFinder&&) noexcept = default;
 EventFinder& EventFinder::operator=(EventFinder&&) noexcept = default;

@@ -65,4 +65,10 @@ EventFinder Skeleton::events(const ExactViewer& viewer) {
   return EventFinder(m_skeleton_scene, nodes(), viewer, contacts());
 }
 
+EventFinder Skeleton::events(const ExactViewer& viewer, std::shared_ptr<LazyArcs> arcs) {
+  return EventFinder(m_skeleton_scene, nodes(), viewer, contacts(), std::move(arcs));
+}
+
+std::shared_ptr<LazyArcs> Skeleton::event_arcs() { return std::make_shared<LazyArcs>(m_skeleton_scene, nodes()); }
+
 } // namespace penumbra

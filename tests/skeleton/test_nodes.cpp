@@ -1115,7 +1115,7 @@ TEST_CASE("random separated triangles: strict arc checker, sampled lines, invari
   });
 }
 
-TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[skeleton][arcs]") {
+TEST_CASE("arcs built lazily for one pair, or prepared on threads, are the global arcs of that pair", "[skeleton][arcs]") {
   std::vector<std::string> texts{two_triangles, triangle_over_square, cube_on_floor(), cornell_text()};
   for (const char* name : {"box_in_box_resting.obj", "boxes_touching_vertex.obj", "tetra_on_floor.obj"})
     texts.push_back(slurp(source_path(std::string("degenerate_scenes/") + name)));
@@ -1136,6 +1136,13 @@ TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[s
     CHECK(lazy.supports_traced() == 0);
     std::size_t pairs = 0, arcs = 0;
     int polygons = static_cast<int>(b->skeleton->faces().size());
+    // Prepared on two threads for every other polygon (and the null one), the rest traced on request
+    LazyArcs prepared(*b->skeleton, b->nodes);
+    std::vector<int> half{-1};
+    for (int f = 0; f < polygons; f += 2) half.push_back(f);
+    prepared.prepare(half, 2);
+    CHECK(prepared.supports_traced() > 0);
+    for (int f : half) CHECK(sorted_keys(prepared.ending_on(f)) == sorted_keys(LazyArcs(*b->skeleton, b->nodes).ending_on(f)));
     // Every pair, null ones too: the lazy trees hold the global arcs, and every arc is in one pair
     for (int p = -1; p < polygons; ++p)
       for (int q = p; q < polygons; ++q) {
@@ -1153,6 +1160,7 @@ TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[s
         INFO("pair " << p << ", " << q);
         REQUIRE(sorted_keys(lazy.between(p, q)) == want);
         REQUIRE(sorted_keys(lazy.between(q, p)) == want); // again, from the cache, either order
+        REQUIRE(sorted_keys(prepared.between(p, q)) == want);
         pairs += !want.empty();
         arcs += want.size();
       }
@@ -1163,6 +1171,7 @@ TEST_CASE("arcs built lazily for one pair are the global arcs of that pair", "[s
     for (std::uint64_t n : global.counts().supports) examined += n;
     CHECK(lazy.supports_traced() <= examined);
     CHECK(lazy.arcs_traced() == global.arcs().size());
+    CHECK(prepared.arcs_traced() == global.arcs().size());
     // The one-shot form, on one pair
     int p = polygons - 1, q = 0;
     std::vector<Key> want;

@@ -160,6 +160,11 @@ public:
   /// Every arc with polygon P (-1: null) as an extremity, whatever the other: P's trees of every
   /// pair, as between() files them.
   std::vector<Arc> ending_on(int p);
+  /// Make between() and ending_on() of these polygons lookups: the supports they would trace,
+  /// traced now on `threads` threads (each support into its own list, filed in support order).
+  void prepare(const std::vector<int>& polygons, unsigned threads, const ProgressSink* progress = nullptr);
+  /// between(), ending_on() and prepare() may be called from several threads at once (one lock;
+  /// prepare first, so that the others only read).
   /// Supports traced so far, and the arcs they hold (all pairs').
   std::size_t supports_traced() const;
   std::size_t arcs_traced() const;

@@ -139,6 +139,10 @@ public:
   /// be filed under where it lands on the source or the receiver at a point they share.
   EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
               const std::vector<Contact>& contacts);
+  /// The same reading the arcs from `arcs` (over the same scene and nodes), which finders on
+  /// several threads may share.
+  EventFinder(const SkeletonScene& scene, const SkeletonNodes& nodes, const ExactViewer& viewer,
+              const std::vector<Contact>& contacts, std::shared_ptr<LazyArcs> arcs);
   ~EventFinder();
   EventFinder(EventFinder&&) noexcept;
   EventFinder& operator=(EventFinder&&) noexcept;
@@ -154,6 +158,9 @@ public:
   /// the curves and their generators asks, since the kinds cost one exact view per piece.
   /// Exact; cost: the lazy arcs of the polygons named, one exact view per event (its kind).
   ReceiverEvents between(int source, int receiver, double tolerance, bool kinds = true);
+  /// The polygons whose arcs between(·, receiver) reads (LazyArcs::ending_on): the receiver and
+  /// the polygons in contact with it. Preparing them (LazyArcs::prepare) makes between() a reader.
+  std::vector<int> polygons_read(int receiver) const;
 
 private:
   struct State;

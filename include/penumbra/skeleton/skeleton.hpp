@@ -68,6 +68,10 @@ public:
   /// The events on receivers; their kinds come from `viewer` (the exact Boolean viewer), which
   /// must outlive the finder.
   EventFinder events(const ExactViewer& viewer);
+  /// The same reading its arcs from `arcs` (from event_arcs()), which finders may share.
+  EventFinder events(const ExactViewer& viewer, std::shared_ptr<LazyArcs> arcs);
+  /// New lazy arcs over this skeleton's nodes, exact, for finders to share.
+  std::shared_ptr<LazyArcs> event_arcs();
 
   /// Seconds the nodes and the global arcs took to build (0 until built).
   double node_seconds() const { return m_node_seconds; }

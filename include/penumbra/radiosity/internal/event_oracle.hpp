@@ -88,6 +88,7 @@ private:
   Skeleton& m_skeleton;
   const ExactViewer& m_viewer;
   std::vector<std::pair<int, bool>> m_frames;
+  std::shared_ptr<LazyArcs> m_arcs;                     ///< every finder's, traced on the threads by prefetch()
   std::vector<std::unique_ptr<EventFinder>> m_finders; ///< the first for events(); one per thread for prefetch()
   std::vector<double> m_diameters;                     ///< per polygon
   std::map<std::pair<int, int>, std::vector<OracleEvent>> m_cache;
