@@ -352,6 +352,7 @@ struct EventFinder::State {
     if (other >= 0 && partners[static_cast<std::size_t>(source)].count(other) &&
         lands_on(a.point, a.direction, source, other))
       return true;
+    if (!grazes_boundary(a, source)) return false;
     std::vector<EventGenerator> g = generators_of(a, source);
     bool grazes_source = std::any_of(g.begin(), g.end(), [](const EventGenerator& x) {
       return x.role == GeneratorRole::source && x.kind != EventGenerator::Kind::plane;
@@ -387,6 +388,21 @@ struct EventFinder::State {
     return true;
   }
 
+  /// Whether a vertex or an edge of the source is among the arc's generators (generators_of would
+  /// give it the source's role), without building them.
+  bool grazes_boundary(const Arc& a, int source) const {
+    const Polygon& s = scene().polygons[static_cast<std::size_t>(source)];
+    auto vertex_on = [&](int v) { return v >= 0 && std::find(s.vertices.begin(), s.vertices.end(), v) != s.vertices.end(); };
+    auto edge_on = [&](int e) {
+      if (e < 0) return false;
+      const std::vector<int>& f = sk.edges()[static_cast<std::size_t>(e)].faces;
+      return std::binary_search(f.begin(), f.end(), source);
+    };
+    return vertex_on(a.support.vertex) || std::any_of(a.extra_vertices.begin(), a.extra_vertices.end(), vertex_on) ||
+           std::any_of(a.support.edges.begin(), a.support.edges.end(), edge_on) ||
+           std::any_of(a.extra_edges.begin(), a.extra_edges.end(), edge_on);
+  }
+
   std::vector<EventGenerator> generators_of(const Arc& a, int source) const {
     std::vector<int> vertices = a.extra_vertices, edges = a.extra_edges, planes = a.extra_planes;
     if (a.support.vertex >= 0) vertices.push_back(a.support.vertex);
@@ -417,19 +433,51 @@ struct EventFinder::State {
     return {out.begin(), out.end()};
   }
 
+  /// The rational nodes whose line lies in the receiver's plane, for the last receiver asked: each
+  /// node decided in double with a running error bound (exact/bounded.hpp), exactly where it
+  /// cannot tell.
+  const std::vector<std::size_t>& nodes_in_plane(int receiver) {
+    if (plane_nodes.receiver == receiver) return plane_nodes.nodes;
+    if (node_lines.empty()) // the filter's doubles of every rational node's line, once
+      for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
+        const Node& n = nodes.nodes()[i];
+        if (!n.is_rational()) continue;
+        NodeLine l;
+        l.node = i;
+        l.p = {filter_input(n.point.x.rational_part(), l.in_range), filter_input(n.point.y.rational_part(), l.in_range),
+               filter_input(n.point.z.rational_part(), l.in_range)};
+        l.d = {filter_input(n.direction.x.rational_part(), l.in_range),
+               filter_input(n.direction.y.rational_part(), l.in_range),
+               filter_input(n.direction.z.rational_part(), l.in_range)};
+        node_lines.push_back(l);
+      }
+    const Polygon& r = scene().polygons[static_cast<std::size_t>(receiver)];
+    const Point_3& o = scene().vertices[static_cast<std::size_t>(r.vertices[0])];
+    bool in_range = true;
+    const BoundedVector_3 nr = bounded(filter_input(r.normal, in_range)), ob = bounded(filter_input(o, in_range));
+    plane_nodes = {receiver, {}};
+    for (const NodeLine& l : node_lines) {
+      if (in_range && l.in_range &&
+          (certain_sign(dot(nr, bounded(l.d))) != uncertain || certain_sign(dot(nr, bounded(l.p) - ob)) != uncertain))
+        continue;
+      const Node& n = nodes.nodes()[l.node];
+      Point_3 p{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()};
+      Vector_3 d{n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()};
+      if (sgn(dot(r.normal, d)) != 0 || sgn(dot(r.normal, p - o)) != 0) continue;
+      plane_nodes.nodes.push_back(l.node);
+    }
+    return plane_nodes.nodes;
+  }
+
   /// Events of lines lying in the receiver's plane (paper sec. 2.2's face-plane nodes): such a
   /// node's line, through the source's boundary or landing on the source, changes the view of every
   /// receiver point of its free segment beyond its other generators (seen from the source). The
   /// receiver's points on it form a segment: the line clipped to the (convex) receiver.
-  void plane_node_events(int source, int receiver, ReceiverEvents& out) const {
-    const Polygon& r = scene().polygons[static_cast<std::size_t>(receiver)];
-    const Point_3& o = scene().vertices[static_cast<std::size_t>(r.vertices[0])];
-    for (std::size_t i = 0; i < nodes.nodes().size(); ++i) {
+  void plane_node_events(int source, int receiver, ReceiverEvents& out) {
+    for (std::size_t i : nodes_in_plane(receiver)) {
       const Node& n = nodes.nodes()[i];
-      if (!n.is_rational()) continue;
       Point_3 p{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()};
       Vector_3 d{n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()};
-      if (sgn(dot(r.normal, d)) != 0 || sgn(dot(r.normal, p - o)) != 0) continue;
       std::optional<std::pair<Rational, Rational>> span = plane_node_span(n, p, d, source, receiver);
       if (!span) continue;
       ReceiverEvent ev;
@@ -850,6 +898,16 @@ struct EventFinder::State {
   const ExactViewer& viewer;
   std::shared_ptr<LazyArcs> lazy;
   Landing landing;
+  struct NodeLine {
+    std::size_t node = 0;
+    Double_3 p{}, d{};
+    bool in_range = true;
+  };
+  std::vector<NodeLine> node_lines; ///< every rational node's line in doubles
+  struct {
+    int receiver = -1;
+    std::vector<std::size_t> nodes;
+  } plane_nodes; ///< nodes_in_plane's answer for the last receiver
   std::vector<int> plane_index;
   std::vector<std::set<int>> partners;
   std::vector<std::vector<int>> crossing; ///< per polygon, the polygons whose interior crosses its own

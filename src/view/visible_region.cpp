@@ -448,6 +448,28 @@ bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const Pr
   return true;
 }
 
+/// A closed box of the source's plane enclosing a segment, for ruling points off it cheaply.
+struct SegmentBox {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  SegmentBox(const Point_2& a, const Point_2& b) {
+    Interval ax = to_interval(a.x), ay = to_interval(a.y), bx = to_interval(b.x), by = to_interval(b.y);
+    x0 = std::min(ax.lo, bx.lo);
+    x1 = std::max(ax.hi, bx.hi);
+    y0 = std::min(ay.lo, by.lo);
+    y1 = std::max(ay.hi, by.hi);
+  }
+  /// False: no point with these enclosures lies on the segment.
+  bool may_hold(const Interval& x, const Interval& y) const { return !(x.hi < x0 || x.lo > x1 || y.hi < y0 || y.lo > y1); }
+};
+
+/// Per blocker, per edge, the box of its projected edge, made on first use by tag_vertex.
+using EdgeBoxes = std::vector<std::vector<std::optional<SegmentBox>>>;
+EdgeBoxes edge_boxes(const std::vector<ProjectedBlocker>& blockers) {
+  EdgeBoxes out(blockers.size());
+  for (std::size_t b = 0; b < blockers.size(); ++b) out[b].resize(blockers[b].edges.size());
+  return out;
+}
+
 /// A line of the source's plane bounding a blocker's shadow in a one-sided limit: the plane through
 /// v that cuts the shadow out, and the element generating it (docs/design.md, one-sided limits).
 struct LimitLine {
@@ -459,8 +481,10 @@ struct LimitLine {
 /// lines through it (each counted as an edge; a blocker_plane line as a plane line).
 RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::vector<Point_2>& s2, int source,
                         const std::vector<Point_3>& s3, const std::vector<ProjectedBlocker>& blockers,
+                        EdgeBoxes& boxes,
                         std::span<const LimitLine> lines, const std::vector<PreparedPolygon>& polygons,
                         const Scene& sc) {
+  const Interval qx = to_interval(q.x), qy = to_interval(q.y);
   RegionVertex rv;
   rv.point = frame.to_3d(q);
   std::set<Point_3, LessXYZ> vertex_positions;
@@ -477,7 +501,8 @@ RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::ve
       edge_lines.insert(edge_key(s3[i], by_3d(s3, i + 1)));
     }
   }
-  for (const ProjectedBlocker& pb : blockers) {
+  for (std::size_t bi = 0; bi < blockers.size(); ++bi) {
+    const ProjectedBlocker& pb = blockers[bi];
     const std::vector<Point_3>& b3 = polygons[static_cast<std::size_t>(pb.polygon)].points;
     std::size_t nb = b3.size();
     for (std::size_t i = 0; i < nb; ++i) {
@@ -488,6 +513,9 @@ RegionVertex tag_vertex(const Point_2& q, const PlaneFrame& frame, const std::ve
     }
     for (std::size_t i = 0; i < nb; ++i) {
       if (!pb.edges[i]) continue;
+      std::optional<SegmentBox>& box = boxes[bi][i];
+      if (!box) box.emplace(pb.edges[i]->first, pb.edges[i]->second);
+      if (!box->may_hold(qx, qy)) continue;
       const std::optional<Point_2>& e0 = pb.vertices[i];
       const std::optional<Point_2>& e1 = pb.vertices[(i + 1) % nb];
       if ((e0 && *e0 == q) || (e1 && *e1 == q)) continue; // the edge's own endpoint
@@ -564,10 +592,11 @@ void subtract_and_tag(VisibleRegion& region, const PlaneFrame& frame, const std:
   } else {
     loops2 = internal::subtract_convex(convex_pieces(s2), cutters);
   }
+  EdgeBoxes boxes = edge_boxes(blockers);
   for (const std::vector<Point_2>& loop2 : loops2) {
     std::vector<RegionVertex> loop;
     for (const Point_2& q : loop2)
-      loop.push_back(tag_vertex(q, frame, s2, region.source, s3, blockers, lines, polygons, sc));
+      loop.push_back(tag_vertex(q, frame, s2, region.source, s3, blockers, boxes, lines, polygons, sc));
     region.loops.push_back(std::move(loop));
   }
 }
