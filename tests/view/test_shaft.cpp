@@ -1,11 +1,12 @@
 // Exact shaft tests (the blocker lists of paper sec. 5.3): whether a convex polygon meets the
 // interior of the convex hull of two elements. Hand cases for the touching configurations a room
-// is full of, then random lattice input against an independent reference: every separating axis
-// a brute-force argument allows (the normals of all triples of hull points, the blocker's normal,
-// all pairs of hull points crossed with the blocker's edges), decided in rationals without filter.
+// is full of, then random lattice input against an independent reference (shaft_reference.hpp):
+// every separating axis a brute-force argument allows, decided in rationals without filter.
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 #include "penumbra/view/shaft.hpp"
+
+#include "view/shaft_reference.hpp"
 
 #include <catch2/catch.hpp>
 #include <rapidcheck/catch.h>
@@ -21,44 +22,6 @@ Rational q(long n, long d = 1) {
   Rational r(n, d);
   r.canonicalize();
   return r;
-}
-
-/// Whether d weakly separates two point sets; a zero axis separates nothing.
-bool separates(const Vector_3& d, const std::vector<Point_3>& h, const std::vector<Point_3>& b) {
-  if (d.is_zero()) return false;
-  const Point_3 o{0, 0, 0};
-  auto range = [&](const std::vector<Point_3>& pts) {
-    Rational lo = dot(d, pts[0] - o), hi = lo;
-    for (const Point_3& p : pts) {
-      Rational v = dot(d, p - o);
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    return std::pair{lo, hi};
-  };
-  auto [h_lo, h_hi] = range(h);
-  auto [b_lo, b_hi] = range(b);
-  return b_hi <= h_lo || h_hi <= b_lo;
-}
-
-bool reference(const std::vector<Point_3>& a, const std::vector<Point_3>& b, const std::vector<Point_3>& blocker) {
-  std::vector<Point_3> h = a;
-  h.insert(h.end(), b.begin(), b.end());
-  bool full = false;
-  for (std::size_t i = 0; i < h.size() && !full; ++i)
-    for (std::size_t j = 0; j < h.size() && !full; ++j)
-      for (std::size_t k = 0; k < h.size() && !full; ++k)
-        for (std::size_t l = 0; l < h.size() && !full; ++l) full = orientation(h[i], h[j], h[k], h[l]) != Sign::zero;
-  if (!full) return false; // a flat hull has no interior
-  if (separates(newell_normal(blocker), h, blocker)) return false;
-  for (std::size_t i = 0; i < h.size(); ++i)
-    for (std::size_t j = 0; j < h.size(); ++j) {
-      for (std::size_t k = 0; k < h.size(); ++k)
-        if (separates(cross(h[j] - h[i], h[k] - h[i]), h, blocker)) return false;
-      for (std::size_t k = 0; k < blocker.size(); ++k)
-        if (separates(cross(h[j] - h[i], blocker[(k + 1) % blocker.size()] - blocker[k]), h, blocker)) return false;
-    }
-  return true;
 }
 
 /// A convex polygon from lattice points, in one of a few planes (axis-aligned and slanted), the
@@ -128,7 +91,7 @@ TEST_CASE("shaft tests equal a brute-force exact separating-axis test on random 
     std::vector<Point_3> a = polygon(), b = polygon();
     for (int t = 0; t < 8; ++t) {
       std::vector<Point_3> blocker = polygon();
-      bool expected = reference(a, b, blocker);
+      bool expected = shaft_checks::meets_hull_interior_reference(a, b, blocker);
       RC_ASSERT(meets_hull_interior(a, b, blocker) == expected);
       RC_CLASSIFY(expected, "meets");
     }
