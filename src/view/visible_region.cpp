@@ -1,5 +1,6 @@
 #include "penumbra/view/visible_region.hpp"
 
+#include "penumbra/exact/bounded.hpp"
 #include "penumbra/exact/interval.hpp"
 #include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
@@ -161,6 +162,18 @@ struct PreparedPolygon {
   std::vector<IntervalVector_3> approx; ///< the points' enclosures, for the pyramid filter
   std::vector<std::array<int, 3>> triangles;
   bool convex = false; ///< every turn to one side or straight: projected whole, one convex cutter
+  Double_3 normal_d{}, origin_d{}; ///< the plane's normal and points[0], for the side filter
+  bool in_range = true;             ///< those within the filter's range (exact/bounded.hpp)
+
+  /// Sign of normal·(v - points[0]) for the polygon's own plane normal: in double with a running
+  /// error bound first (vd: v's doubles, v_in_range: theirs in range), exactly where it cannot tell.
+  int side(const Vector_3& normal, const Point_3& v, const Double_3& vd, bool v_in_range) const {
+    if (in_range && v_in_range) {
+      int s = certain_sign(dot(bounded(normal_d), bounded(vd) - bounded(origin_d)));
+      if (s != uncertain) return s;
+    }
+    return sgn(dot(normal, v - points[0]));
+  }
 };
 
 /// A blocker's projected features, for tagging region vertices.
@@ -223,6 +236,8 @@ ExactViewer::ExactViewer(const Scene& scene, ViewConstruction construction) : m_
       if (o != 0) turn = o;
     }
     for (const Point_3& p : prepared.points) prepared.approx.push_back(to_interval(p));
+    prepared.normal_d = filter_input(poly.normal, prepared.in_range);
+    prepared.origin_d = filter_input(prepared.points[0], prepared.in_range);
     boxes.push_back(internal::Box3::around(prepared.points));
     m_impl->polygons.push_back(std::move(prepared));
   }
@@ -268,9 +283,12 @@ struct Pyramid {
   std::vector<std::pair<IntervalVector_3, Interval>> approx_planes; ///< enclosures of m and m·o per plane
   std::vector<Point_2> s2;    ///< the source element's points in the frame
   std::vector<Point_2> hull2; ///< their convex hull, counter-clockwise in the frame
+  bool p_in_range = true;     ///< p_d within the filter's range (declared first: p_d's initializer sets it)
+  Double_3 p_d{};             ///< p for the side filter
 
   Pyramid(const Vector_3& normal, const std::vector<Point_3>& s3, const Point_3& viewpoint)
-      : p(viewpoint), frame(normal, s3[0]), source_side{normal, s3[0]}, h(source_side.value(viewpoint)) {
+      : p(viewpoint), frame(normal, s3[0]), source_side{normal, s3[0]}, h(source_side.value(viewpoint)),
+        p_d(filter_input(viewpoint, p_in_range)) {
     for (const Point_3& v : s3) s2.push_back(frame.to_2d(v));
     hull2 = source_hull(s2);
     std::vector<Point_3> hull3;
@@ -376,8 +394,7 @@ bool project_blocker(const Pyramid& pyr, int b, const Vector_3& normal, const Pr
                      std::vector<std::vector<Point_2>>& cutters, std::vector<ProjectedBlocker>& blockers,
                      bool clip_first) {
   if (pyr.certainly_outside(prep.approx)) return false;
-  HalfSpace bplane{normal, prep.points[0]};
-  if (sgn(bplane.value(pyr.p)) == 0) return false;
+  if (prep.side(normal, pyr.p, pyr.p_d, pyr.p_in_range) == 0) return false; // seen edge-on
   bool any_positive = false, any_negative = false, in_slab = true;
   std::vector<Rational> delta;
   delta.reserve(prep.points.size());
@@ -696,9 +713,10 @@ std::optional<int> polygon_edge(int i, int j, std::size_t n) {
 }
 
 /// The triangles of a polygon whose closed region holds v (none if v is off its plane). Exact.
-std::vector<std::size_t> triangles_holding(const PreparedPolygon& prep, const Vector_3& normal, const Point_3& v) {
+std::vector<std::size_t> triangles_holding(const PreparedPolygon& prep, const Vector_3& normal, const Point_3& v,
+                                           const Double_3& vd, bool v_in_range) {
   std::vector<std::size_t> out;
-  if (sgn(dot(normal, v - prep.points[0])) != 0) return out;
+  if (prep.side(normal, v, vd, v_in_range) != 0) return out;
   PlaneFrame frame(normal, prep.points[0]);
   Point_2 q = frame.to_2d(v);
   for (std::size_t k = 0; k < prep.triangles.size(); ++k) {
@@ -864,11 +882,13 @@ LimitRegion ExactViewer::limit(const Element& source, const Point_3& v, const Ve
   }
   std::vector<int> cands = candidates(source, v, list);
   std::vector<std::vector<std::size_t>> holding(cands.size());
+  bool v_in_range = true;
+  const Double_3 vd = filter_input(v, v_in_range);
   for (std::size_t i = 0; i < cands.size(); ++i) {
     int b = cands[i];
     if (b == source.polygon) continue;
     holding[i] = triangles_holding(m_impl->polygons[static_cast<std::size_t>(b)],
-                                   sc.polygons.at(static_cast<std::size_t>(b)).normal, v);
+                                   sc.polygons.at(static_cast<std::size_t>(b)).normal, v, vd, v_in_range);
     if (!holding[i].empty()) out.touching.push_back(b);
   }
   std::sort(out.touching.begin(), out.touching.end());
