@@ -118,9 +118,21 @@ public:
     std::sort(m_points.begin(), m_points.end(), LessXYZ{});
     m_points.erase(std::unique(m_points.begin(), m_points.end()), m_points.end());
     for (const Point_3& p : m_points) {
-      m_p.push_back(filter_input(p, m_in_range));
-      Interval x = to_interval(p.x), y = to_interval(p.y), z = to_interval(p.z);
-      Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
+      bool in_range = true;
+      m_p.push_back(filter_input(p, in_range));
+      m_in_range &= in_range;
+      // The exact point lies within one unit in the last place of its doubles
+      Vec3d l, h;
+      if (in_range) {
+        for (int k = 0; k < 3; ++k) {
+          l[k] = interval_detail::down(m_p.back()[k]);
+          h[k] = interval_detail::up(m_p.back()[k]);
+        }
+      } else {
+        Interval x = to_interval(p.x), y = to_interval(p.y), z = to_interval(p.z);
+        l = {x.lo, y.lo, z.lo};
+        h = {x.hi, y.hi, z.hi};
+      }
       for (int k = 0; k < 3; ++k) {
         m_lo[k] = m_p.size() == 1 ? l[k] : std::min(m_lo[k], l[k]);
         m_hi[k] = m_p.size() == 1 ? h[k] : std::max(m_hi[k], h[k]);
@@ -151,7 +163,7 @@ public:
       }
       bool all_beyond = true, some_within = false;
       for (std::size_t k = 0; k < s.p.size(); ++k) {
-        Bounded v = plane_value(m_facets[f].n, s.p[k], m_p[m_facets[f].on]);
+        Bounded v = dot(m_facets[f].n, bounded(s.p[k]) - bounded(m_p[m_facets[f].i]));
         double e = error(v);
         all_beyond &= v.v >= e;
         if (v.v < -e) some_within = true;
@@ -179,7 +191,7 @@ public:
           m_undecided.push_back({Axis::edge_pair, i, k});
           continue;
         }
-        BoundedVector_3 d = cross(bounded(m_edges[i].d), bounded(s.e[k]));
+        BoundedVector_3 d = cross(m_edges[i].d, bounded(s.e[k]));
         Spread h, b;
         for (const Vec3d& x : m_p) h.add(dot(d, bounded(x)));
         for (const Vec3d& x : s.p) b.add(dot(d, bounded(x)));
@@ -193,15 +205,19 @@ public:
   }
 
 private:
+  /// The plane through hull points i, j, k, outward: every hull point h has
+  /// s (p_j - p_i) x (p_k - p_i)·(h - p_i) <= 0, s = +1 or -1 (flip); the filter's normal is
+  /// formed from the points' doubles, the exact one only where the filter cannot decide.
   struct Facet {
-    Vector_3 normal; ///< outward: every hull point h has normal·(h - points[on]) <= 0
-    std::size_t on = 0;
-    Vec3d n{};
+    std::size_t i = 0, j = 0, k = 0;
+    bool flip = false;
+    BoundedVector_3 n;
   };
+  /// A hull edge p_j - p_i, its exact zero coordinates and the filter's vector from the doubles.
   struct Edge {
-    Vector_3 dir;
+    std::size_t i = 0, j = 0;
     unsigned zeros = 0;
-    Vec3d d{};
+    BoundedVector_3 d;
   };
   struct Axis {
     enum Kind { facet, own_plane, edge_pair } kind;
@@ -212,11 +228,16 @@ private:
     switch (x.kind) {
     case Axis::facet: {
       const Facet& f = m_facets[x.i];
-      return std::all_of(s.points.begin(), s.points.end(),
-                         [&](const Point_3& q) { return sgn(dot(f.normal, q - m_points[f.on])) >= 0; });
+      const Point_3& o = m_points[f.i];
+      Vector_3 normal = cross(m_points[f.j] - o, m_points[f.k] - o);
+      if (f.flip) normal = -normal;
+      return std::all_of(s.points.begin(), s.points.end(), [&](const Point_3& q) { return sgn(dot(normal, q - o)) >= 0; });
     }
     case Axis::own_plane: return separates(s.normal, m_points, s.points);
-    case Axis::edge_pair: return separates(cross(m_edges[x.i].dir, s.edges[x.k]), m_points, s.points);
+    case Axis::edge_pair: {
+      const Edge& e = m_edges[x.i];
+      return separates(cross(m_points[e.j] - m_points[e.i], s.edges[x.k]), m_points, s.points);
+    }
     }
     return false;
   }
@@ -253,12 +274,11 @@ private:
           std::sort(on.begin(), on.end());
           if (std::find(seen.begin(), seen.end(), on) != seen.end()) continue;
           seen.push_back(on);
-          Facet f;
-          f.normal = cross(m_points[j] - m_points[i], m_points[k] - m_points[i]);
-          if (pos) f.normal = -f.normal;
-          f.on = i;
-          f.n = filter_input(f.normal, m_in_range);
-          m_facets.push_back(std::move(f));
+          Facet f{i, j, k, pos, {}};
+          const BoundedVector_3 o = bounded(m_p[i]);
+          f.n = cross(bounded(m_p[j]) - o, bounded(m_p[k]) - o);
+          if (pos) f.n = {-f.n.x, -f.n.y, -f.n.z};
+          m_facets.push_back(f);
           m_facet_points.push_back(std::move(on));
         }
   }
@@ -286,11 +306,10 @@ private:
           std::pair<std::size_t, std::size_t> key{on[x], on[y]};
           if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
           seen.push_back(key);
-          Edge e;
-          e.dir = m_points[on[y]] - m_points[on[x]];
-          e.zeros = zero_mask(e.dir);
-          e.d = filter_input(e.dir, m_in_range);
-          m_edges.push_back(std::move(e));
+          const Point_3 &a = m_points[on[x]], &c = m_points[on[y]];
+          Edge e{on[x], on[y], (a.x == c.x ? 1u : 0u) | (a.y == c.y ? 2u : 0u) | (a.z == c.z ? 4u : 0u),
+                 bounded(m_p[on[y]]) - bounded(m_p[on[x]])};
+          m_edges.push_back(e);
         }
     }
   }
