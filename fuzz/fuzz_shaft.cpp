@@ -23,39 +23,14 @@ using fuzz::Bytes;
 
 namespace {
 
-Rational ratio(long n, long d) {
-  Rational q(n, d);
-  q.canonicalize();
-  return q;
-}
-
 std::vector<Point_3> polygon(Bytes& in, long scale) {
   const int plane = in.u8() % 4;
-  const Rational c = ratio(in.u8() % 5, scale);
+  const long offset = in.u8() % 5;
   std::vector<Point_2> pts;
   const int n = 3 + in.u8() % 3;
-  for (int i = 0; i < n; ++i) pts.push_back({ratio(in.u8() % 5, 1), ratio(in.u8() % 5, 1)});
-  std::vector<Point_2> hull = convex_hull(pts);
-  if (hull.size() < 3) hull = pts; // collinear or repeated points: a polygon without area, kept
-  std::vector<Point_3> out;
-  for (const Point_2& p : hull) {
-    Rational x = p.x / scale, y = p.y / scale;
-    switch (plane) {
-    case 0:
-      out.push_back({x, y, c});
-      break;
-    case 1:
-      out.push_back({x, c, y});
-      break;
-    case 2:
-      out.push_back({c, x, y});
-      break;
-    default:
-      out.push_back({x, y, x + c});
-      break;
-    }
-  }
-  return out;
+  for (int i = 0; i < n; ++i)
+    pts.push_back({Rational(in.u8() % 5), Rational(in.u8() % 5)}); // braces: evaluated in order
+  return shaft_checks::lattice_polygon(pts, scale, plane, offset);
 }
 
 std::string describe(const std::vector<Point_3>& pts) {

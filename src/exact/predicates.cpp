@@ -27,6 +27,17 @@ Vector_3 newell_normal(std::span<const Point_3> polygon) {
   return n;
 }
 
+bool weakly_convex(std::span<const Point_2> polygon) {
+  const std::size_t n = polygon.size();
+  int turn = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    int o = static_cast<int>(orientation(polygon[i], polygon[(i + 1) % n], polygon[(i + 2) % n]));
+    if (o != 0 && turn != 0 && o != turn) return false;
+    if (o != 0) turn = o;
+  }
+  return true;
+}
+
 Sign area_sign(std::span<const Point_2> polygon) {
   if (polygon.size() < 3) return Sign::zero;
   // The fan of cross products about the first point, in intervals; exact where they cannot decide

@@ -268,6 +268,12 @@ std::vector<Box2> chord_boxes(const std::vector<Point_3>& polyline) {
   return out;
 }
 
+/// A rational node's line (Node::is_rational): its point and direction.
+std::pair<Point_3, Vector_3> rational_line(const Node& n) {
+  return {{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()},
+          {n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()}};
+}
+
 /// Whether chords [a, b] and [c, d] of a plane with normal n certainly do not meet: one lies
 /// strictly on one side of the other's line (doubles within one unit in the last place of the
 /// exact points; a running error bound, exact/bounded.hpp). False says nothing.
@@ -444,11 +450,9 @@ struct EventFinder::State {
         if (!n.is_rational()) continue;
         NodeLine l;
         l.node = i;
-        l.p = {filter_input(n.point.x.rational_part(), l.in_range), filter_input(n.point.y.rational_part(), l.in_range),
-               filter_input(n.point.z.rational_part(), l.in_range)};
-        l.d = {filter_input(n.direction.x.rational_part(), l.in_range),
-               filter_input(n.direction.y.rational_part(), l.in_range),
-               filter_input(n.direction.z.rational_part(), l.in_range)};
+        const auto [p, d] = rational_line(n);
+        l.p = filter_input(p, l.in_range);
+        l.d = filter_input(d, l.in_range);
         node_lines.push_back(l);
       }
     const Polygon& r = scene().polygons[static_cast<std::size_t>(receiver)];
@@ -460,9 +464,7 @@ struct EventFinder::State {
       if (in_range && l.in_range &&
           (certain_sign(dot(nr, bounded(l.d))) != uncertain || certain_sign(dot(nr, bounded(l.p) - ob)) != uncertain))
         continue;
-      const Node& n = nodes.nodes()[l.node];
-      Point_3 p{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()};
-      Vector_3 d{n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()};
+      const auto [p, d] = rational_line(nodes.nodes()[l.node]);
       if (sgn(dot(r.normal, d)) != 0 || sgn(dot(r.normal, p - o)) != 0) continue;
       plane_nodes.nodes.push_back(l.node);
     }
@@ -476,8 +478,7 @@ struct EventFinder::State {
   void plane_node_events(int source, int receiver, ReceiverEvents& out) {
     for (std::size_t i : nodes_in_plane(receiver)) {
       const Node& n = nodes.nodes()[i];
-      Point_3 p{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()};
-      Vector_3 d{n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()};
+      const auto [p, d] = rational_line(n);
       std::optional<std::pair<Rational, Rational>> span = plane_node_span(n, p, d, source, receiver);
       if (!span) continue;
       ReceiverEvent ev;
@@ -1060,8 +1061,8 @@ std::optional<StabbingLine> stabbing_line(const SkeletonScene& scene, const Skel
   if (e.node >= 0) {
     const Node& n = nodes.nodes()[static_cast<std::size_t>(e.node)];
     if (!n.is_rational()) return std::nullopt;
-    return StabbingLine{{n.point.x.rational_part(), n.point.y.rational_part(), n.point.z.rational_part()},
-                        {n.direction.x.rational_part(), n.direction.y.rational_part(), n.direction.z.rational_part()}};
+    auto [p, d] = rational_line(n);
+    return StabbingLine{std::move(p), std::move(d)};
   }
   auto edge_line = [&](int k) {
     const SkeletonEdge& g = scene.edges()[static_cast<std::size_t>(k)];

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <stdexcept>
-#include <tuple>
 
 namespace penumbra {
 
@@ -77,6 +76,28 @@ bool separates(const Vector_3& d, std::span<const Point_3> h, std::span<const Po
   return b_max <= h_min || h_max <= b_min;
 }
 
+/// A box enclosing exact points: each added by its doubles (within one unit in the last place of
+/// it, so widened by one), or by its interval enclosure where they are outside the filter's range.
+struct Box {
+  Vec3d lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  void add(const Point_3& p, const Vec3d& d, bool in_range) {
+    const Interval x = in_range ? Interval{interval_detail::down(d[0]), interval_detail::up(d[0])} : to_interval(p.x);
+    const Interval y = in_range ? Interval{interval_detail::down(d[1]), interval_detail::up(d[1])} : to_interval(p.y);
+    const Interval z = in_range ? Interval{interval_detail::down(d[2]), interval_detail::up(d[2])} : to_interval(p.z);
+    const Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], l[k]);
+      hi[k] = std::max(hi[k], h[k]);
+    }
+  }
+  /// A coordinate plane weakly separates the two boxes' exact points.
+  bool apart(const Box& o) const {
+    for (int k = 0; k < 3; ++k)
+      if (hi[k] <= o.lo[k] || o.hi[k] <= lo[k]) return true;
+    return false;
+  }
+};
+
 /// A convex blocker polygon (a scene polygon, or a triangle of a non-convex one) prepared once for
 /// every shaft it is tested against: exact points, edges and plane normal, their doubles, its box.
 struct Shape {
@@ -86,7 +107,7 @@ struct Shape {
   Vector_3 normal; ///< Newell's; zero for a shape without area
   std::vector<Vec3d> p, e;
   Vec3d n{};
-  Vec3d lo{}, hi{}; ///< a box enclosing the exact points
+  Box box;
   bool in_range = true; ///< every double within the filter's range
 
   explicit Shape(std::span<const Point_3> pts) : points(pts.begin(), pts.end()), normal(newell_normal(pts)) {
@@ -94,13 +115,10 @@ struct Shape {
       edges.push_back(points[(k + 1) % points.size()] - points[k]);
       edge_zeros.push_back(zero_mask(edges.back()));
       e.push_back(filter_input(edges.back(), in_range));
-      Interval x = to_interval(points[k].x), y = to_interval(points[k].y), z = to_interval(points[k].z);
-      Vec3d l{x.lo, y.lo, z.lo}, h{x.hi, y.hi, z.hi};
-      for (int a = 0; a < 3; ++a) {
-        lo[a] = k == 0 ? l[a] : std::min(lo[a], l[a]);
-        hi[a] = k == 0 ? h[a] : std::max(hi[a], h[a]);
-      }
-      p.push_back(filter_input(points[k], in_range));
+      bool point_in_range = true;
+      p.push_back(filter_input(points[k], point_in_range));
+      box.add(points[k], p.back(), point_in_range);
+      in_range &= point_in_range;
     }
     n = filter_input(normal, in_range);
   }
@@ -121,22 +139,7 @@ public:
       bool in_range = true;
       m_p.push_back(filter_input(p, in_range));
       m_in_range &= in_range;
-      // The exact point lies within one unit in the last place of its doubles
-      Vec3d l, h;
-      if (in_range) {
-        for (int k = 0; k < 3; ++k) {
-          l[k] = interval_detail::down(m_p.back()[k]);
-          h[k] = interval_detail::up(m_p.back()[k]);
-        }
-      } else {
-        Interval x = to_interval(p.x), y = to_interval(p.y), z = to_interval(p.z);
-        l = {x.lo, y.lo, z.lo};
-        h = {x.hi, y.hi, z.hi};
-      }
-      for (int k = 0; k < 3; ++k) {
-        m_lo[k] = m_p.size() == 1 ? l[k] : std::min(m_lo[k], l[k]);
-        m_hi[k] = m_p.size() == 1 ? h[k] : std::max(m_hi[k], h[k]);
-      }
+      m_box.add(p, m_p.back(), in_range);
     }
     if (m_points.size() < 4) return;
     find_facets();
@@ -148,8 +151,7 @@ public:
   /// filter first (exact/bounded.hpp), exactly only where it cannot.
   bool meets_interior(const Shape& s) const {
     if (!m_full || s.points.size() < 3) return false;
-    for (int k = 0; k < 3; ++k)
-      if (s.hi[k] <= m_lo[k] || m_hi[k] <= s.lo[k]) return false; // a coordinate plane separates
+    if (s.box.apart(m_box)) return false;
     m_undecided.clear();
     const bool filter = m_in_range && s.in_range;
     // The facets: a polygon beyond one is outside; a vertex inside all is inside
@@ -316,7 +318,7 @@ private:
 
   std::vector<Point_3> m_points;
   std::vector<Vec3d> m_p;
-  Vec3d m_lo{}, m_hi{};
+  Box m_box;
   bool m_in_range = true;
   std::vector<Facet> m_facets;
   std::vector<std::vector<std::size_t>> m_facet_points;
@@ -341,19 +343,6 @@ bool can_exchange(const Scene& scene, int a, int b) {
   return some_in_front(vb, pa, va[0]) && some_in_front(va, pb, vb[0]);
 }
 
-namespace {
-/// Every turn of a simple polygon to one side or straight. Exact.
-bool is_convex(const std::vector<Point_2>& poly) {
-  int turn = 0;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    int o = static_cast<int>(orientation(poly[i], poly[(i + 1) % poly.size()], poly[(i + 2) % poly.size()]));
-    if (o != 0 && turn != 0 && o != turn) return false;
-    if (o != 0) turn = o;
-  }
-  return true;
-}
-} // namespace
-
 struct ShaftCuller::Impl {
   const Scene* scene = nullptr;
   std::vector<std::vector<Point_3>> points;
@@ -370,7 +359,7 @@ ShaftCuller::ShaftCuller(const Scene& scene) : m_impl(std::make_unique<Impl>()) 
     std::vector<Point_2> flat;
     for (const Point_3& v : pts) flat.push_back(project(v, axis, false));
     std::vector<Shape> shapes;
-    if (is_convex(flat)) shapes.emplace_back(pts);
+    if (weakly_convex(flat)) shapes.emplace_back(pts);
     else {
       auto tris = internal::ear_clip(flat);
       if (!tris) throw std::logic_error("ShaftCuller: a scene polygon could not be triangulated");

@@ -228,13 +228,7 @@ ExactViewer::ExactViewer(const Scene& scene, ViewConstruction construction) : m_
     std::optional<std::vector<std::array<int, 3>>> tris = internal::ear_clip(flat);
     if (!tris) throw std::logic_error("ExactViewer: a scene polygon could not be triangulated (not simple)");
     prepared.triangles = std::move(*tris);
-    int turn = 0;
-    prepared.convex = true;
-    for (std::size_t i = 0; i < flat.size() && prepared.convex; ++i) {
-      int o = static_cast<int>(orientation(flat[i], flat[(i + 1) % flat.size()], flat[(i + 2) % flat.size()]));
-      if (o != 0 && turn != 0 && o != turn) prepared.convex = false;
-      if (o != 0) turn = o;
-    }
+    prepared.convex = weakly_convex(flat);
     for (const Point_3& p : prepared.points) prepared.approx.push_back(to_interval(p));
     prepared.normal_d = filter_input(poly.normal, prepared.in_range);
     prepared.origin_d = filter_input(prepared.points[0], prepared.in_range);

@@ -6,6 +6,7 @@
 // tests and the fuzz target.
 
 #include "penumbra/exact/point.hpp"
+#include "penumbra/exact/polygon_2.hpp"
 #include "penumbra/exact/predicates.hpp"
 
 #include <algorithm>
@@ -51,6 +52,37 @@ inline bool meets_hull_interior_reference(const std::vector<Point_3>& a, const s
         if (separates(cross(h[j] - h[i], blocker[(k + 1) % blocker.size()] - blocker[k]), h, blocker)) return false;
     }
   return true;
+}
+
+/// The convex hull of lattice points of [0, 4]² (the points themselves where the hull has no area:
+/// a polygon without area, kept), scaled by 1/scale and placed in one of four planes: z, y or
+/// x = offset/scale, or the slanted z = x + offset/scale. Scale 2 keeps every coordinate a short
+/// double (the filter's inputs exact); 10 and 3 do not.
+inline std::vector<Point_3> lattice_polygon(const std::vector<Point_2>& lattice_points, long scale, int plane,
+                                            long offset) {
+  std::vector<Point_2> hull = convex_hull(lattice_points);
+  if (hull.size() < 3) hull = lattice_points;
+  Rational c(offset, scale);
+  c.canonicalize();
+  std::vector<Point_3> out;
+  for (const Point_2& p : hull) {
+    Rational x = p.x / scale, y = p.y / scale;
+    switch (plane) {
+    case 0:
+      out.push_back({x, y, c});
+      break;
+    case 1:
+      out.push_back({x, c, y});
+      break;
+    case 2:
+      out.push_back({c, x, y});
+      break;
+    default:
+      out.push_back({x, y, x + c});
+      break;
+    }
+  }
+  return out;
 }
 
 } // namespace penumbra::shaft_checks

@@ -24,34 +24,12 @@ Rational q(long n, long d = 1) {
   return r;
 }
 
-/// A convex polygon from lattice points, in one of a few planes (axis-aligned and slanted), the
-/// lattice's unit 1/scale: scale 2 keeps every coordinate a short double (the filter's points
-/// stay exact), 10 and 3 do not.
-std::vector<Point_3> lattice_polygon(long scale, int plane, long offset) {
+/// A random lattice polygon (shaft_reference.hpp) of 3 to 5 points.
+std::vector<Point_3> random_lattice_polygon(long scale, int plane, long offset) {
   std::vector<Point_2> pts;
   const int n = *rc::gen::inRange(3, 6);
   for (int i = 0; i < n; ++i) pts.push_back({q(*rc::gen::inRange(0, 5)), q(*rc::gen::inRange(0, 5))});
-  std::vector<Point_2> hull = convex_hull(pts);
-  if (hull.size() < 3) hull = pts; // collinear or repeated: a polygon without area, kept
-  std::vector<Point_3> out;
-  for (const Point_2& p : hull) {
-    Rational x = p.x / scale, y = p.y / scale, c = q(offset, scale);
-    switch (plane) {
-    case 0:
-      out.push_back({x, y, c});
-      break;
-    case 1:
-      out.push_back({x, c, y});
-      break;
-    case 2:
-      out.push_back({c, x, y});
-      break;
-    default:
-      out.push_back({x, y, x + c});
-      break;
-    }
-  }
-  return out;
+  return shaft_checks::lattice_polygon(pts, scale, plane, offset);
 }
 
 } // namespace
@@ -87,7 +65,7 @@ TEST_CASE("shaft tests: polygons touching the hull only on its boundary do not m
 TEST_CASE("shaft tests equal a brute-force exact separating-axis test on random lattice input", "[view][shaft][prop]") {
   rc::prop("same answer", [] {
     const long scale = *rc::gen::element(2L, 10L, 3L);
-    auto polygon = [&] { return lattice_polygon(scale, *rc::gen::inRange(0, 4), *rc::gen::inRange(0, 5)); };
+    auto polygon = [&] { return random_lattice_polygon(scale, *rc::gen::inRange(0, 4), *rc::gen::inRange(0, 5)); };
     std::vector<Point_3> a = polygon(), b = polygon();
     for (int t = 0; t < 8; ++t) {
       std::vector<Point_3> blocker = polygon();

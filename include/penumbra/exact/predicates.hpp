@@ -36,6 +36,10 @@ Rational signed_area_2x(std::span<const Point_2> polygon);
 /// Its sign, exact, filtered as orientation is.
 Sign area_sign(std::span<const Point_2> polygon);
 
+/// Whether every turn of a simple 2D polygon is to one side or straight (a convex polygon,
+/// collinear vertices allowed). Exact, filtered as orientation is.
+bool weakly_convex(std::span<const Point_2> polygon);
+
 /// Relation of a point to a closed segment that it is known to be collinear with.
 enum class OnSegment { before, at_start, inside, at_end, after };
 
