@@ -21,9 +21,10 @@ struct Scene;
 /// hull of `a` ∪ `b`. Exact. Degenerate: a blocker touching the hull's boundary only (a wall
 /// sharing an edge with both polygons, a box resting on the floor next to the shaft) does not meet
 /// the interior; a flat hull (a and b coplanar) has no interior, so nothing meets it.
-/// Cost: O(n³ m) for n hull points and m blocker vertices (candidate separating axes from every
-/// triple of hull points and every pair of edges); used on bounding-box candidates only. Each axis
-/// is decided in interval arithmetic first (exact/interval.hpp), exactly only where that cannot.
+/// Cost: O(n⁴) to find the hull's facets and edges for n hull points, then O((f + e m) (n + m))
+/// for f facets, e edges and m blocker vertices (the separating axes: facet normals, the blocker's
+/// normal, hull edge x blocker edge); used on bounding-box candidates only. Each axis is decided in
+/// double with a running error bound first (exact/bounded.hpp), exactly only where that cannot.
 bool meets_hull_interior(std::span<const Point_3> a, std::span<const Point_3> b, std::span<const Point_3> blocker);
 
 /// Per-scene shaft tests between polygon pairs, with a BVH for candidates.
